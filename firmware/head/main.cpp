@@ -1,0 +1,136 @@
+// tg-head: one process per sensor head. Reads its drivers' data and publishes it over LCM; it never
+// decides anything. See firmware/README.md.
+#include <spdlog/spdlog.h>
+#include <tg/device_status.hpp>
+#include <tg/heartbeat.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <memory>
+#include <thread>
+
+#include "common/bus.hpp"
+#include "common/clock.hpp"
+#include "common/heartbeat.hpp"
+#include "common/process.hpp"
+#include "firmware/can/sim_odometry.hpp"
+#include "firmware/head/head_config.hpp"
+#include "firmware/head/lidar_chunker.hpp"
+#include "firmware/lidar/sim_source.hpp"
+#include "firmware/sim/scenario.hpp"
+#include "proto/channels.hpp"
+
+namespace {
+
+using namespace tg;
+
+struct LidarStats {
+  std::atomic<int64_t> frames{0};
+  std::atomic<int64_t> chunks{0};
+  std::atomic<int64_t> last_frame_monotonic_ns{0};
+};
+
+int run_head(int argc, char** argv) {
+  CLI::App app{"tg-head: sensor-head process (LiDAR, camera, CAN) publishing over LCM"};
+  std::string config_path;
+  int64_t epoch_ns = 0;
+  bool check_only = false;
+  app.add_option("--config", config_path, "head configuration file (YAML)")->required();
+  app.add_option("--sim-epoch-ns", epoch_ns,
+                 "PTP time at which the simulated train is at the scenario's start chainage; every process of "
+                 "one simulated run must get the same value (default: now)");
+  app.add_flag("--check-config", check_only, "validate the configuration and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? process::kExitOk : process::kExitConfig;
+  }
+
+  const head::HeadConfig cfg = head::load_head_config(config_path);
+  spdlog::set_level(spdlog::level::from_str(cfg.log_level));
+  std::unique_ptr<sim::TunnelWorld> world;
+  sim::ConstantSpeedMotion motion;
+  if (!cfg.scenario_path.empty()) {
+    sim::Scenario scenario = sim::load_scenario(cfg.scenario_path);
+    motion = scenario.motion;
+    motion.epoch_ns = epoch_ns != 0 ? epoch_ns : clock::now_ns();
+    world = std::make_unique<sim::TunnelWorld>(scenario.section, scenario.obstacles);
+    spdlog::info("scenario '{}': {} obstacles, {:.1f} km/h from chainage {:.1f} m", scenario.name,
+                 scenario.obstacles.size(), motion.speed_m_s * 3.6, motion.start_chainage_m);
+  }
+  if (check_only) {
+    spdlog::info("configuration {} is valid", config_path);
+    return process::kExitOk;
+  }
+
+  Bus bus(cfg.lcm_url);
+  const int64_t boot_ns = clock::now_ns();
+  std::unique_ptr<lidar::LidarSource> lidar_source =
+      std::make_unique<lidar::SimSource>(*world, cfg.lidar.sim, cfg.lidar.vehicle_from_lidar, motion);
+  std::unique_ptr<can::OdometrySource> odometry;
+  if (cfg.odometry.driver == "sim") odometry = std::make_unique<can::SimOdometry>(motion);
+
+  const std::string lidar_channel = channel::lidar(cfg.head_id);
+  LidarStats stats;
+  std::thread lidar_thread([&] {
+    head::FrameIdentity id{cfg.head_id, boot_ns, 0, cfg.lidar.vehicle_from_lidar};
+    while (!process::stop_requested()) {
+      auto frame = lidar_source->next_frame(100);
+      if (!frame) continue;
+      for (const auto& chunk : head::chunk_frame(*frame, id)) bus.publish(lidar_channel, chunk);
+      ++id.frame_id;
+      stats.frames.fetch_add(1);
+      stats.last_frame_monotonic_ns.store(clock::monotonic_ns());
+    }
+  });
+
+  HeartbeatPublisher heartbeat(bus, "tg-head", "HEAD", cfg.head_id,
+                               static_cast<int64_t>(1e9 / cfg.heartbeat_hz));
+  const int64_t odom_period_ns = static_cast<int64_t>(1e9 / cfg.odometry.rate_hz);
+  int64_t next_odom = clock::monotonic_ns(), next_status = clock::monotonic_ns();
+  spdlog::info("head {} publishing {} ({} lidar){}", cfg.head_id, lidar_channel, lidar_source->driver(),
+               odometry ? " and TG_ODOM" : "");
+  while (process::sleep_ms(5)) {
+    const int64_t now = clock::monotonic_ns();
+    if (odometry && now >= next_odom) {
+      if (auto m = odometry->sample(clock::now_ns())) bus.publish(channel::kOdometry, *m);
+      next_odom += odom_period_ns;
+      if (next_odom < now) next_odom = now + odom_period_ns;  // fell behind: do not burst
+    }
+    const int64_t last = stats.last_frame_monotonic_ns.load();
+    const int64_t silent_ms = last == 0 ? -1 : (now - last) / clock::kNsPerMs;
+    const bool lidar_ok = last != 0 && silent_ms < 500;
+    heartbeat.tick(lidar_ok ? tg::heartbeat::STATE_OK
+                            : (last == 0 ? tg::heartbeat::STATE_STARTING : tg::heartbeat::STATE_DEGRADED),
+                   lidar_ok ? "" : (last == 0 ? "waiting for the first LiDAR frame"
+                                               : "lidar: no frame for " + std::to_string(silent_ms) + " ms"));
+    if (now >= next_status) {
+      const auto c = lidar_source->counters();
+      tg::device_status s{};
+      s.timestamp_ns = clock::now_ns();
+      s.head_id = cfg.head_id;
+      s.kind = tg::device_status::KIND_LIDAR;
+      s.driver = lidar_source->driver();
+      s.device = lidar_source->device();
+      s.state = lidar_ok ? tg::device_status::STATE_OK : tg::device_status::STATE_LOST;
+      s.detail = lidar_ok ? "" : "no frame";
+      s.packets = c.packets;
+      s.lost = c.lost;
+      s.reordered = c.reordered;
+      s.malformed = c.malformed;
+      s.frames = c.frames;
+      s.restarts = c.restarts;
+      bus.publish(channel::device(cfg.head_id), s);
+      next_status = now + clock::kNsPerS;
+    }
+  }
+  heartbeat.tick(tg::heartbeat::STATE_STOPPING, "stop requested", true);
+  lidar_thread.join();
+  spdlog::info("head {} stopped after {} frames", cfg.head_id, stats.frames.load());
+  return process::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return tg::process::run("tg-head", argc, argv, run_head); }

@@ -1,0 +1,32 @@
+# Host side: one library per pipeline stage (pure cores), the pipeline, the Modbus link, and the
+# processes tg-host and tg-arm-sim around them.
+add_library(tg_host_core STATIC
+  ingest/frame_assembler.cpp
+  ingest/odometry_buffer.cpp
+  roi/roi_filter.cpp
+  envelope/contour.cpp
+  envelope/arm_envelope.cpp
+  decision/decision.cpp
+  pipeline/pipeline.cpp
+  safety/failsafe_monitor.cpp
+  output/messages.cpp
+  app/host_config.cpp)
+target_include_directories(tg_host_core PUBLIC "${CMAKE_SOURCE_DIR}")
+target_link_libraries(tg_host_core PUBLIC tg_common tg_proto tg_lcm_types Eigen3::Eigen PRIVATE tg_build_flags)
+
+add_library(tg_modbus_link STATIC output/modbus_link.cpp)
+target_link_libraries(tg_modbus_link PUBLIC tg_proto PRIVATE tg_common PkgConfig::MODBUS tg_build_flags)
+
+add_executable(tg-host app/main.cpp)
+target_link_libraries(tg-host PRIVATE tg_host_core tg_modbus_link CLI11::CLI11 nlohmann_json::nlohmann_json tg_build_flags)
+
+add_library(tg_arm_sim_core STATIC tools/arm_sim/arm_model.cpp tools/arm_sim/register_access.cpp)
+target_include_directories(tg_arm_sim_core PUBLIC "${CMAKE_SOURCE_DIR}")
+target_link_libraries(tg_arm_sim_core PUBLIC tg_proto tg_lcm_types PRIVATE tg_build_flags)
+
+add_executable(tg-arm-sim tools/arm_sim/main.cpp)
+target_link_libraries(tg-arm-sim PRIVATE tg_arm_sim_core tg_common PkgConfig::MODBUS CLI11::CLI11
+  nlohmann_json::nlohmann_json tg_build_flags)
+
+add_executable(tg-lcm-echo tools/lcm_echo/main.cpp)
+target_link_libraries(tg-lcm-echo PRIVATE tg_common CLI11::CLI11 nlohmann_json::nlohmann_json tg_build_flags)

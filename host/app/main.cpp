@@ -1,0 +1,259 @@
+// tg-host: the host pipeline. Subscribes to the heads, runs the pipeline on every assembled LiDAR
+// frame, publishes TG_OBSTACLES / TG_RISK / TG_ARM_STATE, and commands the arm controller over
+// Modbus-TCP, falling back to the fail-safe command whenever its inputs cannot be trusted.
+#include <spdlog/spdlog.h>
+#include <tg/arm_state.hpp>
+#include <tg/device_status.hpp>
+#include <tg/heartbeat.hpp>
+#include <tg/lidar_chunk.hpp>
+#include <tg/odometry.hpp>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <map>
+#include <memory>
+
+#include "common/bus.hpp"
+#include "common/clock.hpp"
+#include "common/heartbeat.hpp"
+#include "common/process.hpp"
+#include "host/app/host_config.hpp"
+#include "host/ingest/frame_assembler.hpp"
+#include "host/ingest/odometry_buffer.hpp"
+#include "host/output/messages.hpp"
+#include "host/output/modbus_link.hpp"
+#include "host/pipeline/pipeline.hpp"
+#include "host/safety/failsafe_monitor.hpp"
+#include "proto/channels.hpp"
+
+namespace {
+
+using namespace tg;
+
+struct Summary {
+  int64_t cycles = 0;
+  int64_t cycles_with_obstacles = 0;
+  int64_t obstacles_reported = 0;
+  int64_t warnings = 0;                  // cycles with risk >= WARNING
+  int64_t unknown_head_chunks = 0;
+  int64_t odometry_rejected = 0;
+  int64_t failsafe_episodes = 0;
+  std::map<std::string, int64_t> failsafe_reasons;  // first text of each episode
+  int32_t max_retraction_mm[4] = {0, 0, 0, 0};
+};
+
+int run_host(int argc, char** argv) {
+  CLI::App app{"tg-host: obstacle detection pipeline and arm command"};
+  std::string config_path, summary_path;
+  bool check_only = false;
+  app.add_option("--config", config_path, "host configuration file (YAML)")->required();
+  app.add_option("--summary-json", summary_path, "write the run summary as JSON to this file at exit");
+  app.add_flag("--check-config", check_only, "validate the configuration and exit");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? process::kExitOk : process::kExitConfig;
+  }
+  const host::HostConfig cfg = host::load_host_config(config_path);
+  spdlog::set_level(spdlog::level::from_str(cfg.log_level));
+  if (check_only) {
+    spdlog::info("configuration {} is valid", config_path);
+    return process::kExitOk;
+  }
+
+  Bus bus(cfg.lcm_url);
+  ingest::FrameAssembler assembler(cfg.assembler);
+  ingest::OdometryBuffer odometry;
+  pipeline::Pipeline pipe(cfg.pipeline);
+  std::vector<std::string> head_ids;
+  for (const auto& h : cfg.heads) head_ids.push_back(h.id);
+  safety::FailsafeMonitor monitor(cfg.safety, head_ids, clock::monotonic_ns());
+  std::unique_ptr<output::ModbusLink> link;
+  if (cfg.modbus_enabled) {
+    link = std::make_unique<output::ModbusLink>(cfg.modbus);
+    link->start();
+  }
+  Summary summary;
+  std::map<std::string, ingest::AssembledFrame> latest;
+  std::vector<ingest::AssembledFrame> ready;
+
+  bus.subscribe<tg::lidar_chunk>(channel::kLidarPattern, [&](const std::string&, const tg::lidar_chunk& c, int64_t now) {
+    if (!cfg.pipeline.head_end.count(c.head_id)) {
+      if (summary.unknown_head_chunks++ == 0) spdlog::warn("ignoring chunks of head '{}', which is not configured", c.head_id);
+      return;
+    }
+    monitor.heard_head(c.head_id, now);
+    std::string why;
+    for (auto& f : assembler.add(c, now, &why)) ready.push_back(std::move(f));
+    if (!why.empty()) spdlog::debug("chunk of head {} dropped: {}", c.head_id, why);
+  });
+  bus.subscribe<tg::odometry>(channel::kOdometry, [&](const std::string&, const tg::odometry& m, int64_t now) {
+    if (odometry.add(m)) {
+      monitor.heard_odometry(now);
+    } else if (summary.odometry_rejected++ == 0) {
+      spdlog::warn("odometry sample rejected (invalid, non-finite or out of time order)");
+    }
+  });
+
+  HeartbeatPublisher heartbeat(bus, "tg-host", "HOST", "");
+  uint16_t sequence = 0;
+  int64_t cycle = 0;
+  safety::Verdict verdict = monitor.evaluate(clock::monotonic_ns());
+  bool was_failsafe = false;
+  pipeline::CycleOutput last_cycle;
+  int64_t next_arm_publish = 0, next_status = 0;
+  spdlog::info("host: {} head(s), Modbus {}", head_ids.size(),
+               cfg.modbus_enabled ? cfg.modbus.host + ":" + std::to_string(cfg.modbus.port) : std::string("disabled"));
+
+  while (!process::stop_requested()) {
+    if (bus.handle(10) < 0 && !process::stop_requested()) {
+      spdlog::error("LCM receive failed; retrying");
+      process::sleep_ms(100);
+    }
+    const int64_t now = clock::monotonic_ns();
+    for (auto& f : assembler.flush(now)) ready.push_back(std::move(f));
+
+    std::array<int32_t, 4> retraction{};
+    if (link) {
+      if (auto arm = link->arm()) {
+        monitor.heard_arm(arm->read_monotonic_ns, arm->heartbeat_changed_monotonic_ns);
+        for (int a = 0; a < 4; ++a) retraction[static_cast<size_t>(a)] = arm->report.retraction_mm[static_cast<size_t>(a)];
+      }
+    }
+    verdict = monitor.evaluate(now);
+
+    for (auto& f : ready) {
+      const std::string id = f.head_id;
+      latest[id] = std::move(f);
+      const auto& trigger = latest[id];
+      pipeline::CycleInput in;
+      in.time_ns = trigger.start_ns + trigger.duration_ns;
+      for (const auto& [hid, frame] : latest) {
+        const int64_t age = in.time_ns - (frame.start_ns + frame.duration_ns);
+        if (age >= 0 && age <= cfg.frame_pairing_ms * clock::kNsPerMs) in.frames.push_back(&frame);
+      }
+      in.motion = odometry.at(in.time_ns);
+      in.retraction_mm = retraction;
+      last_cycle = pipe.process(in);
+      ++cycle;
+      ++summary.cycles;
+      if (!last_cycle.obstacles.empty()) ++summary.cycles_with_obstacles;
+      summary.obstacles_reported += static_cast<int64_t>(last_cycle.obstacles.size());
+      if (last_cycle.command.risk_level >= 2) ++summary.warnings;
+      for (int a = 0; a < 4; ++a) {
+        summary.max_retraction_mm[a] = std::max(summary.max_retraction_mm[a], last_cycle.command.retraction_mm[static_cast<size_t>(a)]);
+      }
+      bus.publish(channel::kObstacles, output::to_obstacle_list(last_cycle, cycle));
+      auto risk = output::to_risk_decision(last_cycle, cycle);
+      risk.failsafe = verdict.failsafe();
+      risk.failsafe_reason = verdict.text;
+      bus.publish(channel::kRisk, risk);
+      if (link) link->set_command(output::to_host_command(last_cycle, ++sequence, verdict.reasons), now);
+    }
+    ready.clear();
+
+    // The fail-safe does not wait for a frame: a silent head produces none.
+    if (verdict.failsafe() != was_failsafe) {
+      if (verdict.failsafe()) {
+        ++summary.failsafe_episodes;
+        ++summary.failsafe_reasons[verdict.text.substr(0, verdict.text.find(" for "))];
+        spdlog::warn("FAIL-SAFE: {}", verdict.text);
+      } else {
+        spdlog::info("fail-safe cleared");
+      }
+      was_failsafe = verdict.failsafe();
+      if (link) link->set_command(output::to_host_command(last_cycle, ++sequence, verdict.reasons), now);
+      auto risk = output::to_risk_decision(last_cycle, cycle);
+      risk.failsafe = verdict.failsafe();
+      risk.failsafe_reason = verdict.text;
+      bus.publish(channel::kRisk, risk);
+    } else if (verdict.failsafe() && link) {
+      // Keep the command fresh so that the link does not flag the pipeline as stalled.
+      link->set_command(output::to_host_command(last_cycle, sequence, verdict.reasons), now);
+    }
+
+    if (now >= next_arm_publish && link) {
+      next_arm_publish = now + 100 * clock::kNsPerMs;
+      tg::arm_state s{};
+      s.timestamp_ns = clock::now_ns();
+      const auto arm = link->arm();
+      const auto st = link->status();
+      s.link_ok = st.connected && arm.has_value();
+      s.controller_state = arm ? static_cast<int8_t>(arm->report.controller_state) : tg::arm_state::CONTROLLER_UNKNOWN;
+      for (int a = 0; a < 4; ++a) {
+        s.retraction_mm[a] = arm ? arm->report.retraction_mm[static_cast<size_t>(a)] : 0;
+        s.target_retraction_mm[a] = arm ? arm->report.target_mm[static_cast<size_t>(a)] : 0;
+      }
+      s.acknowledged_sequence = arm ? arm->report.acknowledged_sequence : 0;
+      s.controller_heartbeat = arm ? arm->report.heartbeat : 0;
+      bus.publish(channel::kArmState, s);
+    }
+    if (now >= next_status) {
+      next_status = now + clock::kNsPerS;
+      if (link) {
+        const auto st = link->status();
+        tg::device_status d{};
+        d.timestamp_ns = clock::now_ns();
+        d.head_id = "host";
+        d.kind = tg::device_status::KIND_ARM_LINK;
+        d.driver = "modbus-tcp";
+        d.device = cfg.modbus.host + ":" + std::to_string(cfg.modbus.port);
+        d.state = st.connected ? tg::device_status::STATE_OK : tg::device_status::STATE_LOST;
+        d.detail = st.connected ? "" : st.last_error;
+        d.packets = st.writes + st.reads;
+        d.lost = st.errors;
+        d.frames = st.writes;
+        d.restarts = st.connects;
+        bus.publish(channel::device("HOST"), d);
+      }
+    }
+    heartbeat.tick(verdict.failsafe() ? tg::heartbeat::STATE_DEGRADED : tg::heartbeat::STATE_OK, verdict.text);
+  }
+  heartbeat.tick(tg::heartbeat::STATE_STOPPING, "stop requested", true);
+  if (link) link->stop();
+
+  // The run summary: what the operator and the tests read.
+  const auto& a = assembler.counters();
+  const auto st = link ? link->status() : output::LinkStatus{};
+  spdlog::info("summary: frames {} complete, {} incomplete ({} chunks missing, {} duplicate, {} late, {} malformed)",
+               a.frames_complete, a.frames_incomplete, a.chunks_missing, a.chunks_duplicate, a.chunks_late,
+               a.chunks_malformed);
+  spdlog::info("summary: {} cycles, {} with obstacles, {} obstacle reports, {} cycles at warning or above",
+               summary.cycles, summary.cycles_with_obstacles, summary.obstacles_reported, summary.warnings);
+  spdlog::info("summary: max retraction arm {} / antennas {} {} {} mm", summary.max_retraction_mm[0],
+               summary.max_retraction_mm[1], summary.max_retraction_mm[2], summary.max_retraction_mm[3]);
+  spdlog::info("summary: Modbus {} writes ({} fail-safe), {} reads, {} errors, {} connects; {} fail-safe episodes",
+               st.writes, st.failsafe_writes, st.reads, st.errors, st.connects, summary.failsafe_episodes);
+  spdlog::info("summary: {} malformed LCM messages, {} chunks of unknown heads, {} odometry samples rejected",
+               bus.malformed_total(), summary.unknown_head_chunks, summary.odometry_rejected);
+  if (!summary_path.empty()) {
+    nlohmann::json j;
+    j["frames_complete"] = a.frames_complete;
+    j["frames_incomplete"] = a.frames_incomplete;
+    j["chunks_missing"] = a.chunks_missing;
+    j["chunks_duplicate"] = a.chunks_duplicate;
+    j["chunks_late"] = a.chunks_late;
+    j["chunks_malformed"] = a.chunks_malformed;
+    j["head_restarts"] = a.head_restarts;
+    j["cycles"] = summary.cycles;
+    j["cycles_with_obstacles"] = summary.cycles_with_obstacles;
+    j["obstacle_reports"] = summary.obstacles_reported;
+    j["warning_cycles"] = summary.warnings;
+    j["max_retraction_mm"] = summary.max_retraction_mm;
+    j["modbus"] = {{"writes", st.writes}, {"failsafe_writes", st.failsafe_writes}, {"reads", st.reads},
+                   {"errors", st.errors}, {"connects", st.connects}, {"pipeline_stale", st.pipeline_stale}};
+    j["failsafe_episodes"] = summary.failsafe_episodes;
+    j["failsafe_reasons"] = summary.failsafe_reasons;
+    j["lcm_malformed"] = bus.malformed_total();
+    j["unknown_head_chunks"] = summary.unknown_head_chunks;
+    j["odometry_rejected"] = summary.odometry_rejected;
+    std::ofstream(summary_path) << j.dump(2) << "\n";
+  }
+  return process::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return tg::process::run("tg-host", argc, argv, run_host); }

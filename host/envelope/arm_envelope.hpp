@@ -1,0 +1,59 @@
+// The arm's envelope: one 2-D contour per actuator (arm body, antennas) in the vehicle y-z plane,
+// posed by the reported retraction of each actuator, swept along the track over the zone ahead. The
+// arm actuator carries every antenna with it. Pure.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "host/envelope/contour.hpp"
+
+namespace tg::config {
+class Node;
+}
+
+namespace tg::envelope {
+
+struct ActuatorShape {
+  std::string name;
+  Polygon contour_m;                   // at the working position (retraction 0)
+  Eigen::Vector2d retract_direction;   // unit (y, z): how the contour moves per metre of retraction
+};
+
+struct EnvelopeConfig {
+  std::vector<ActuatorShape> actuators;  // index = arm_state actuator index; 0 is the arm
+  double margin_m = 0.03;                // safety inflation of every contour
+  double monitor_band_m = 0.15;          // beyond the plain contour: points nearer than this are watched
+  double zone_near_m = 3.0;              // zone ahead of the arm's leading face that is checked
+  double zone_far_m = 20.0;
+  double arm_front_x_m = 0.75;           // vehicle x of the arm's face towards end A
+  double arm_rear_x_m = -0.75;           // ... towards end B
+};
+
+EnvelopeConfig parse_envelope_config(config::Node& node);
+
+struct Clearance {
+  double plain_m;      // signed distance to the nearest actuator's plain contour
+  int actuator;        // that actuator's index
+};
+
+class ArmEnvelope {
+ public:
+  explicit ArmEnvelope(EnvelopeConfig config);
+  // Poses the contours for the actuators' current retraction (mm, arm_state convention).
+  void set_retraction_mm(const std::array<int32_t, 4>& retraction_mm);
+  // Signed clearance of a cross-section point (vehicle y, z).
+  Clearance clearance(const Eigen::Vector2d& yz_m) const;
+  // Along-track distance ahead of the leading face for a vehicle x; direction +1 end A leads, -1 end B.
+  double distance_ahead_m(double x_m, int direction) const;
+  const EnvelopeConfig& config() const { return config_; }
+
+ private:
+  EnvelopeConfig config_;
+  std::vector<Polygon> posed_;
+};
+
+}  // namespace tg::envelope
