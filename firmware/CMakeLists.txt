@@ -3,7 +3,7 @@ add_library(tg_sim STATIC sim/tunnel_world.cpp sim/scan_pattern.cpp sim/sim_lida
 target_include_directories(tg_sim PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(tg_sim PUBLIC Eigen3::Eigen tg_common PRIVATE tg_build_flags)
 
-add_library(tg_head_core STATIC head/head_config.cpp head/lidar_chunker.cpp lidar/sim_source.cpp)
+add_library(tg_head_core STATIC head/head_config.cpp head/lidar_chunker.cpp head/sources.cpp lidar/sim_source.cpp)
 target_include_directories(tg_head_core PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(tg_head_core PUBLIC tg_sim tg_common tg_lcm_types PRIVATE tg_build_flags)
 

@@ -10,6 +10,7 @@ add_library(tg_host_core STATIC
   pipeline/pipeline.cpp
   safety/failsafe_monitor.cpp
   output/messages.cpp
+  output/modbus_config.cpp
   app/host_config.cpp)
 target_include_directories(tg_host_core PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(tg_host_core PUBLIC tg_common tg_proto tg_lcm_types Eigen3::Eigen PRIVATE tg_build_flags)

@@ -14,10 +14,9 @@
 #include "common/clock.hpp"
 #include "common/heartbeat.hpp"
 #include "common/process.hpp"
-#include "firmware/can/sim_odometry.hpp"
 #include "firmware/head/head_config.hpp"
 #include "firmware/head/lidar_chunker.hpp"
-#include "firmware/lidar/sim_source.hpp"
+#include "firmware/head/sources.hpp"
 #include "firmware/sim/scenario.hpp"
 #include "proto/channels.hpp"
 
@@ -66,10 +65,9 @@ int run_head(int argc, char** argv) {
 
   Bus bus(cfg.lcm_url);
   const int64_t boot_ns = clock::now_ns();
-  std::unique_ptr<lidar::LidarSource> lidar_source =
-      std::make_unique<lidar::SimSource>(*world, cfg.lidar.sim, cfg.lidar.vehicle_from_lidar, motion);
-  std::unique_ptr<can::OdometrySource> odometry;
-  if (cfg.odometry.driver == "sim") odometry = std::make_unique<can::SimOdometry>(motion);
+  const head::SimContext sim_context{world.get(), motion};
+  std::unique_ptr<lidar::LidarSource> lidar_source = head::make_lidar_source(cfg, sim_context);
+  std::unique_ptr<can::OdometrySource> odometry = head::make_odometry_source(cfg, sim_context);
 
   const std::string lidar_channel = channel::lidar(cfg.head_id);
   LidarStats stats;

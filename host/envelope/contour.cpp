@@ -49,12 +49,11 @@ double signed_distance(const Polygon& poly, const Eigen::Vector2d& p) {
 std::optional<std::string> simple_polygon_problem(const Polygon& poly) {
   const size_t n = poly.size();
   if (n < 3) return "a contour needs at least 3 vertices, it has " + std::to_string(n);
-  double area2 = 0;
   for (size_t i = 0; i < n; ++i) {
-    if ((poly[i] - poly[(i + 1) % n]).norm() < 1e-6) return "vertices " + std::to_string(i) + " and " + std::to_string((i + 1) % n) + " coincide";
-    area2 += cross(poly[i], poly[(i + 1) % n]);
+    if ((poly[i] - poly[(i + 1) % n]).norm() < 1e-6) {
+      return "vertices " + std::to_string(i) + " and " + std::to_string((i + 1) % n) + " coincide";
+    }
   }
-  if (std::abs(area2) < 1e-9) return std::string("the contour has zero area");
   for (size_t i = 0; i < n; ++i) {
     for (size_t j = i + 1; j < n; ++j) {
       if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // neighbours share a vertex
@@ -64,6 +63,9 @@ std::optional<std::string> simple_polygon_problem(const Polygon& poly) {
       }
     }
   }
+  double area2 = 0;
+  for (size_t i = 0; i < n; ++i) area2 += cross(poly[i], poly[(i + 1) % n]);
+  if (std::abs(area2) < 1e-9) return std::string("the contour has zero area");
   return std::nullopt;
 }
 

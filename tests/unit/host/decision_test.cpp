@@ -1,0 +1,80 @@
+#include "host/decision/decision.hpp"
+
+#include <tg/obstacle.hpp>
+
+#include <gtest/gtest.h>
+
+namespace tg::decision {
+namespace {
+
+envelope::EnvelopeConfig envelope_config() {
+  envelope::EnvelopeConfig c;
+  c.actuators.push_back({"arm", {{0, 0}, {1, 0}, {1, 1}}, {0, -1}});
+  c.actuators.push_back({"antenna_1", {{0, 2}, {1, 2}, {1, 3}}, {0, -1}});
+  c.margin_m = 0.03;
+  c.arm_front_x_m = 0.75;
+  c.arm_rear_x_m = -0.75;
+  return c;
+}
+
+features::Obstacle intrusion(double clearance_m, double distance_ahead_m, double chainage_m) {
+  features::Obstacle o;
+  o.actuator = 1;
+  o.points = 10;
+  o.clearance_m = clearance_m;
+  o.distance_ahead_m = distance_ahead_m;
+  o.chainage_near_m = chainage_m;
+  o.chainage_far_m = chainage_m + 0.1;
+  return o;
+}
+
+TEST(Decision, RetractsByShortfallPlusMarginInWholeSteps) {
+  Decision d(DecisionConfig{}, envelope_config());
+  std::vector<features::Obstacle> obs{intrusion(-0.023, 12.4, 112.4)};
+  const Command c = d.update(obs, {0, 0, 0, 0}, {true, 100, 1.389, 1}, 0);
+  // 23 mm inside + 30 mm margin = 53 mm -> 60 mm in 10 mm steps.
+  EXPECT_EQ(c.retraction_mm[1], 60);
+  EXPECT_EQ(c.retraction_mm[0], 0);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_WARNING);
+  EXPECT_EQ(c.urgent, 0);
+  EXPECT_NE(c.reason.find("antenna_1"), std::string::npos) << c.reason;
+}
+
+TEST(Decision, ClearanceAboveMarginNeedsNoAction) {
+  Decision d(DecisionConfig{}, envelope_config());
+  std::vector<features::Obstacle> obs{intrusion(0.05, 12, 112)};
+  const Command c = d.update(obs, {0, 0, 0, 0}, {true, 100, 1.389, 1}, 0);
+  EXPECT_EQ(c.retraction_mm[1], 0);
+  EXPECT_EQ(c.urgent, -1);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_NOTICE);
+}
+
+TEST(Decision, HoldsUntilTheArmHasPassedTheObstacle) {
+  Decision d(DecisionConfig{}, envelope_config());
+  std::vector<features::Obstacle> seen{intrusion(-0.02, 10, 110)};
+  d.update(seen, {0, 0, 0, 0}, {true, 100, 1.389, 1}, 0);
+  std::vector<features::Obstacle> none;
+  // Obstacle spans 110 .. 110.1; arm's trailing face is chainage - 0.75.
+  EXPECT_EQ(d.update(none, {0, 50, 0, 0}, {true, 110.8, 1.389, 1}, 8'000'000'000).retraction_mm[1], 50);
+  EXPECT_EQ(d.update(none, {0, 50, 0, 0}, {true, 110.9, 1.389, 1}, 8'100'000'000).retraction_mm[1], 0);
+}
+
+TEST(Decision, TooCloseToAdjustInTimeIsAnAlarm) {
+  Decision d(DecisionConfig{}, envelope_config());
+  // 200 mm to retract at 0.1 m/s + 0.3 s = 2.3 s, but the obstacle is 2 m ahead at 5 km/h (1.4 s).
+  std::vector<features::Obstacle> obs{intrusion(-0.17, 2.0, 102)};
+  const Command c = d.update(obs, {0, 0, 0, 0}, {true, 100, 1.389, 1}, 0);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_ALARM);
+  EXPECT_EQ(c.risk_level, +tg::obstacle::RISK_ALARM);
+}
+
+TEST(Decision, TooFewPointsIsNotAnObstacle) {
+  Decision d(DecisionConfig{}, envelope_config());
+  auto o = intrusion(-0.05, 10, 110);
+  o.points = 2;
+  std::vector<features::Obstacle> obs{o};
+  EXPECT_EQ(d.update(obs, {0, 0, 0, 0}, {true, 100, 1.389, 1}, 0).retraction_mm[1], 0);
+}
+
+}  // namespace
+}  // namespace tg::decision

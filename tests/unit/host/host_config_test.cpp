@@ -1,0 +1,77 @@
+#include "host/app/host_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include "common/config.hpp"
+#include "tests/support/test_env.hpp"
+
+namespace tg::host {
+namespace {
+
+TEST(HostConfig, DemoConfigIsValid) {
+  const auto c = load_host_config(test::source("deploy/config/demo/host.yaml"));
+  EXPECT_EQ(c.heads.size(), 3u);
+  EXPECT_EQ(c.pipeline.envelope.actuators.size(), 4u);
+  EXPECT_DOUBLE_EQ(c.pipeline.envelope.margin_m, 0.03);
+  EXPECT_EQ(c.pipeline.head_end.at("R1"), -1);
+}
+
+const char* kMinimal =
+    "heads: [{id: F1, end: A}]\n"
+    "envelope:\n"
+    "  actuators:\n"
+    "    - {name: arm, retract_direction: [0, -1], contour_m: [0, 0, 1, 0, 1, 1]}\n";
+
+TEST(HostConfig, MinimalConfigGetsTheDocumentedDefaults) {
+  auto n = config::Node::parse(kMinimal);
+  const auto c = parse_host_config(n);
+  EXPECT_EQ(c.safety.head_silent_ms, 300);
+  EXPECT_EQ(c.modbus.response_timeout_ms, 100);
+  EXPECT_DOUBLE_EQ(c.pipeline.envelope.zone_near_m, 3.0);
+  EXPECT_DOUBLE_EQ(c.pipeline.envelope.zone_far_m, 20.0);
+}
+
+TEST(HostConfig, NegativeMarginIsRejected) {
+  auto n = config::Node::parse(std::string(kMinimal) + "  margin_m: -0.01\n");
+  try {
+    parse_host_config(n);
+    FAIL();
+  } catch (const config::Error& e) {
+    EXPECT_EQ(e.key(), "envelope.margin_m");
+    EXPECT_EQ(e.value(), "-0.01");
+  }
+}
+
+TEST(HostConfig, SelfIntersectingContourIsRejected) {
+  auto n = config::Node::parse(
+      "heads: [{id: F1, end: A}]\nenvelope:\n  actuators:\n"
+      "    - {name: arm, retract_direction: [0, -1], contour_m: [0, 0, 1, 1, 1, 0, 0, 1]}\n");
+  try {
+    parse_host_config(n);
+    FAIL();
+  } catch (const config::Error& e) {
+    EXPECT_EQ(e.key(), "envelope.actuators[0].contour_m");
+    EXPECT_NE(e.expected().find("simple polygon"), std::string::npos) << e.what();
+  }
+}
+
+TEST(HostConfig, DuplicateHeadAndBadEndAreRejected) {
+  const std::string envelope = std::string(kMinimal).substr(std::string(kMinimal).find("envelope:"));
+  auto dup = config::Node::parse("heads: [{id: F1, end: A}, {id: F1, end: B}]\n" + envelope);
+  try {
+    parse_host_config(dup);
+    FAIL();
+  } catch (const config::Error& e) {
+    EXPECT_EQ(e.key(), "heads[1].id");
+  }
+  auto bad = config::Node::parse("heads: [{id: F1, end: C}]\n" + envelope);
+  try {
+    parse_host_config(bad);
+    FAIL();
+  } catch (const config::Error& e) {
+    EXPECT_EQ(e.key(), "heads[0].end");
+  }
+}
+
+}  // namespace
+}  // namespace tg::host
