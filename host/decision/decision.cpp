@@ -40,8 +40,7 @@ void Decision::add_hold(const Hold& h) {
   holds_.push_back(h);
 }
 
-Command Decision::update(std::vector<features::Obstacle>& obstacles, const std::array<int32_t, 4>& current_mm,
-                         const Motion& motion, int64_t time_ns) {
+Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motion& motion, int64_t time_ns) {
   Command cmd;
   const double margin = envelope_.margin_m;
   for (auto& o : obstacles) {
@@ -54,12 +53,10 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const std::
       o.risk_level = o.clearance_m < envelope_.monitor_band_m ? tg::obstacle::RISK_NOTICE : tg::obstacle::RISK_NONE;
       continue;
     }
-    // Retract by the shortfall, on top of where the actuator is now, in whole steps.
+    // Retract by the shortfall from the working position, in whole steps.
     const double needed_m = -inflated;
     const int32_t target = std::min<int32_t>(
-        config_.max_retraction_mm,
-        static_cast<int32_t>(std::ceil((current_mm[static_cast<size_t>(o.actuator)] + needed_m * 1000.0) / config_.step_mm)) *
-            config_.step_mm);
+        config_.max_retraction_mm, static_cast<int32_t>(std::ceil(needed_m * 1000.0 / config_.step_mm)) * config_.step_mm);
     const double time_to_reach_s = motion.speed_m_s > 0.01 ? o.distance_ahead_m / motion.speed_m_s : 1e9;
     const double time_to_move_s = config_.reaction_s + needed_m / config_.actuator_speed_m_s;
     o.risk_level = time_to_reach_s < time_to_move_s ? tg::obstacle::RISK_ALARM : tg::obstacle::RISK_WARNING;

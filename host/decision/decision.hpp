@@ -47,9 +47,10 @@ class Decision {
  public:
   Decision(DecisionConfig config, envelope::EnvelopeConfig envelope);
   // Sets obstacle risk levels, orders the obstacles most urgent first and returns the command for this
-  // cycle. current_mm: reported retraction.
-  Command update(std::vector<features::Obstacle>& obstacles, const std::array<int32_t, 4>& current_mm,
-                 const Motion& motion, int64_t time_ns);
+  // cycle. Retractions are absolute (from the working position), computed from each obstacle's
+  // clearance to the envelope at the working position, so they do not depend on where the arm
+  // happens to be while it moves.
+  Command update(std::vector<features::Obstacle>& obstacles, const Motion& motion, int64_t time_ns);
   size_t active_holds() const { return holds_.size(); }
 
  private:

@@ -15,7 +15,8 @@ struct Obstacle {
   Eigen::Vector3d centroid_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d min_m = Eigen::Vector3d::Zero();   // axis-aligned bounds in the vehicle frame
   Eigen::Vector3d max_m = Eigen::Vector3d::Zero();
-  double clearance_m = 0;              // signed, to the plain envelope (negative = intrusion)
+  double clearance_m = 0;              // signed, to the plain envelope at the working position (negative = intrusion)
+  double clearance_now_m = 0;          // signed, to the plain envelope at the arm's current pose
   double distance_ahead_m = 0;         // from the arm's leading face to the nearest point
   double chainage_near_m = 0;          // track span of the obstacle
   double chainage_far_m = 0;

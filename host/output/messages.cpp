@@ -25,6 +25,7 @@ tg::obstacle to_message(const features::Obstacle& o, double margin_m) {
   m.distance_ahead_mm = mm(o.distance_ahead_m);
   m.clearance_mm = mm(o.clearance_m);
   m.clearance_inflated_mm = mm(o.clearance_m - margin_m);
+  m.clearance_now_mm = mm(o.clearance_now_m);
   m.clearance_mean_mm = m.clearance_mm;
   m.clearance_std_mm = 0;
   const Eigen::Vector3d size = o.max_m - o.min_m;

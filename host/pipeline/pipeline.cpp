@@ -7,10 +7,18 @@ namespace tg::pipeline {
 namespace {
 
 struct Candidate {
-  Eigen::Vector3d p_m;  // vehicle frame at the cycle time
-  double clearance_m;
+  Eigen::Vector3d p_m;     // vehicle frame at the cycle time
+  double clearance_m;      // to the envelope at the working position
+  double clearance_now_m;  // to the envelope at the current pose
   int actuator;
 };
+
+// The k-th smallest value, not the smallest: one noisy point must not set the command.
+double robust_min(std::vector<double>& v, int rank) {
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(std::max(0, rank)));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
 
 // Groups one actuator's candidate points into obstacles separated by along-track gaps.
 void group(std::vector<Candidate>& c, double gap_m, int robust_rank, const envelope::ArmEnvelope& env, const decision::Motion& motion,
@@ -23,17 +31,16 @@ void group(std::vector<Candidate>& c, double gap_m, int robust_rank, const envel
     o.actuator = c[start].actuator;
     o.points = static_cast<int>(i - start);
     o.min_m = o.max_m = c[start].p_m;
-    std::vector<double> clearances;
+    std::vector<double> working, now;
     for (size_t k = start; k < i; ++k) {
       o.centroid_m += c[k].p_m;
       o.min_m = o.min_m.cwiseMin(c[k].p_m);
       o.max_m = o.max_m.cwiseMax(c[k].p_m);
-      clearances.push_back(c[k].clearance_m);
+      working.push_back(c[k].clearance_m);
+      now.push_back(c[k].clearance_now_m);
     }
-    // The k-th smallest clearance, not the smallest: one noisy point must not set the command.
-    const size_t k = std::min(clearances.size() - 1, static_cast<size_t>(robust_rank));
-    std::nth_element(clearances.begin(), clearances.begin() + static_cast<long>(k), clearances.end());
-    o.clearance_m = clearances[k];
+    o.clearance_m = robust_min(working, robust_rank);
+    o.clearance_now_m = robust_min(now, robust_rank);
     o.centroid_m /= o.points;
     o.distance_ahead_m = direction > 0 ? env.distance_ahead_m(o.min_m.x(), 1) : env.distance_ahead_m(o.max_m.x(), -1);
     o.chainage_near_m = motion.chainage_m + o.min_m.x();
@@ -46,7 +53,10 @@ void group(std::vector<Candidate>& c, double gap_m, int robust_rank, const envel
 }  // namespace
 
 Pipeline::Pipeline(PipelineConfig config)
-    : config_(std::move(config)), envelope_(config_.envelope), decision_(config_.decision, config_.envelope) {}
+    : config_(std::move(config)),
+      envelope_(config_.envelope),
+      working_envelope_(config_.envelope),
+      decision_(config_.decision, config_.envelope) {}
 
 CycleOutput Pipeline::process(const CycleInput& in) {
   CycleOutput out;
@@ -76,13 +86,14 @@ CycleOutput Pipeline::process(const CycleInput& in) {
       const int dir = end->second;
       const double ahead = envelope_.distance_ahead_m(p.x(), dir);
       if (ahead < env.zone_near_m || ahead > env.zone_far_m) continue;
-      const auto c = envelope_.clearance({p.y(), p.z()});
+      const auto c = working_envelope_.clearance({p.y(), p.z()});
       if (c.plain_m > env.monitor_band_m) continue;
-      per_actuator[static_cast<size_t>(c.actuator)].push_back({p, c.plain_m, c.actuator});
+      const double now = envelope_.clearance({p.y(), p.z()}).plain_m;
+      per_actuator[static_cast<size_t>(c.actuator)].push_back({p, c.plain_m, now, c.actuator});
     }
   }
   for (auto& c : per_actuator) group(c, config_.group_gap_m, config_.decision.min_points - 1, envelope_, in.motion, out.direction >= 0 ? 1 : -1, out.obstacles);
-  out.command = decision_.update(out.obstacles, in.retraction_mm, in.motion, in.time_ns);
+  out.command = decision_.update(out.obstacles, in.motion, in.time_ns);
   return out;
 }
 

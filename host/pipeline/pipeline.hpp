@@ -49,7 +49,8 @@ class Pipeline {
 
  private:
   PipelineConfig config_;
-  envelope::ArmEnvelope envelope_;
+  envelope::ArmEnvelope envelope_;          // posed at the arm's reported retraction
+  envelope::ArmEnvelope working_envelope_;  // at the working position: what avoidance is computed from
   decision::Decision decision_;
 };
 

@@ -31,7 +31,7 @@ features::Obstacle intrusion(double clearance_m, double distance_ahead_m, double
 TEST(Decision, RetractsByShortfallPlusMarginInWholeSteps) {
   Decision d(DecisionConfig{}, envelope_config());
   std::vector<features::Obstacle> obs{intrusion(-0.023, 12.4, 112.4)};
-  const Command c = d.update(obs, {0, 0, 0, 0}, {true, 100, 1.389, 1}, 0);
+  const Command c = d.update(obs, {true, 100, 1.389, 1}, 0);
   // 23 mm inside + 30 mm margin = 53 mm -> 60 mm in 10 mm steps.
   EXPECT_EQ(c.retraction_mm[1], 60);
   EXPECT_EQ(c.retraction_mm[0], 0);
@@ -43,7 +43,7 @@ TEST(Decision, RetractsByShortfallPlusMarginInWholeSteps) {
 TEST(Decision, ClearanceAboveMarginNeedsNoAction) {
   Decision d(DecisionConfig{}, envelope_config());
   std::vector<features::Obstacle> obs{intrusion(0.05, 12, 112)};
-  const Command c = d.update(obs, {0, 0, 0, 0}, {true, 100, 1.389, 1}, 0);
+  const Command c = d.update(obs, {true, 100, 1.389, 1}, 0);
   EXPECT_EQ(c.retraction_mm[1], 0);
   EXPECT_EQ(c.urgent, -1);
   EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_NOTICE);
@@ -52,18 +52,18 @@ TEST(Decision, ClearanceAboveMarginNeedsNoAction) {
 TEST(Decision, HoldsUntilTheArmHasPassedTheObstacle) {
   Decision d(DecisionConfig{}, envelope_config());
   std::vector<features::Obstacle> seen{intrusion(-0.02, 10, 110)};
-  d.update(seen, {0, 0, 0, 0}, {true, 100, 1.389, 1}, 0);
+  d.update(seen, {true, 100, 1.389, 1}, 0);
   std::vector<features::Obstacle> none;
   // Obstacle spans 110 .. 110.1; arm's trailing face is chainage - 0.75.
-  EXPECT_EQ(d.update(none, {0, 50, 0, 0}, {true, 110.8, 1.389, 1}, 8'000'000'000).retraction_mm[1], 50);
-  EXPECT_EQ(d.update(none, {0, 50, 0, 0}, {true, 110.9, 1.389, 1}, 8'100'000'000).retraction_mm[1], 0);
+  EXPECT_EQ(d.update(none, {true, 110.8, 1.389, 1}, 8'000'000'000).retraction_mm[1], 50);
+  EXPECT_EQ(d.update(none, {true, 110.9, 1.389, 1}, 8'100'000'000).retraction_mm[1], 0);
 }
 
 TEST(Decision, TooCloseToAdjustInTimeIsAnAlarm) {
   Decision d(DecisionConfig{}, envelope_config());
   // 200 mm to retract at 0.1 m/s + 0.3 s = 2.3 s, but the obstacle is 2 m ahead at 5 km/h (1.4 s).
   std::vector<features::Obstacle> obs{intrusion(-0.17, 2.0, 102)};
-  const Command c = d.update(obs, {0, 0, 0, 0}, {true, 100, 1.389, 1}, 0);
+  const Command c = d.update(obs, {true, 100, 1.389, 1}, 0);
   EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_ALARM);
   EXPECT_EQ(c.risk_level, +tg::obstacle::RISK_ALARM);
 }
@@ -73,7 +73,7 @@ TEST(Decision, TooFewPointsIsNotAnObstacle) {
   auto o = intrusion(-0.05, 10, 110);
   o.points = 2;
   std::vector<features::Obstacle> obs{o};
-  EXPECT_EQ(d.update(obs, {0, 0, 0, 0}, {true, 100, 1.389, 1}, 0).retraction_mm[1], 0);
+  EXPECT_EQ(d.update(obs, {true, 100, 1.389, 1}, 0).retraction_mm[1], 0);
 }
 
 }  // namespace
