@@ -16,6 +16,9 @@ struct SourceCounters {
   int64_t malformed = 0;
   int64_t frames = 0;
   int64_t restarts = 0;
+  int64_t mismatched = 0;    // packets that disagree with the configuration (e.g. Ouster metadata), used anyway
+  int64_t clock_steps = 0;   // jumps of the device clock against PTP time (see firmware/time/clock_mapper.hpp)
+  std::string last_problem;  // the latest malformed / mismatched / lost event, for device_status.detail
 };
 
 class LidarSource {
@@ -26,6 +29,8 @@ class LidarSource {
   virtual SourceCounters counters() const = 0;
   virtual std::string driver() const = 0;
   virtual std::string device() const = 0;
+  // True when the source has nothing more to give (a replay that reached the end of its file).
+  virtual bool finished() const { return false; }
 };
 
 }  // namespace tg::lidar
