@@ -1,4 +1,5 @@
 # Sensor-head side: drivers (lidar/, camera/, can/, time/), the simulated world (sim/) and tg-head.
+add_subdirectory(lidar)
 add_library(tg_sim STATIC sim/tunnel_world.cpp sim/scan_pattern.cpp sim/sim_lidar.cpp sim/scenario.cpp)
 target_include_directories(tg_sim PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(tg_sim PUBLIC Eigen3::Eigen tg_common PRIVATE tg_build_flags)

@@ -9,3 +9,4 @@ tg_add_test(tg_unit_host
           host/failsafe_monitor_test.cpp host/odometry_buffer_test.cpp host/host_config_test.cpp
           host/arm_sim_test.cpp
   LIBS tg_host_core tg_arm_sim_core tg_head_core LABELS unit)
+add_subdirectory(drivers)
