@@ -4,6 +4,15 @@ add_library(tg_host_core STATIC
   ingest/frame_assembler.cpp
   ingest/odometry_buffer.cpp
   roi/roi_filter.cpp
+  ego_motion/gaussian_voxel_map.cpp
+  ego_motion/downsample.cpp
+  ego_motion/degeneracy.cpp
+  ego_motion/registration.cpp
+  ego_motion/local_map.cpp
+  ego_motion/deskew.cpp
+  ego_motion/ego_motion.cpp
+  ego_motion/ego_motion_config.cpp
+  densify/dense_window.cpp
   envelope/contour.cpp
   envelope/arm_envelope.cpp
   decision/decision.cpp
@@ -31,3 +40,8 @@ target_link_libraries(tg-arm-sim PRIVATE tg_arm_sim_core tg_common PkgConfig::MO
 
 add_executable(tg-lcm-echo tools/lcm_echo/main.cpp)
 target_link_libraries(tg-lcm-echo PRIVATE tg_common CLI11::CLI11 nlohmann_json::nlohmann_json tg_build_flags)
+
+# Readers of the real data files (binary PCD, KITTI .bin and poses) for tests and benchmarks.
+add_library(tg_cloud_io STATIC tools/cloud_io/cloud_io.cpp)
+target_include_directories(tg_cloud_io PUBLIC "${CMAKE_SOURCE_DIR}")
+target_link_libraries(tg_cloud_io PUBLIC Eigen3::Eigen PRIVATE tg_build_flags)

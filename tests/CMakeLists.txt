@@ -48,3 +48,6 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(integration)
+if(TG_BUILD_BENCH)
+  add_subdirectory(bench/registration)
+endif()

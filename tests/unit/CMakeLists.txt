@@ -10,3 +10,4 @@ tg_add_test(tg_unit_host
           host/arm_sim_test.cpp
   LIBS tg_host_core tg_arm_sim_core tg_head_core LABELS unit)
 add_subdirectory(drivers)
+add_subdirectory(ego)

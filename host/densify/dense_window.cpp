@@ -1,0 +1,72 @@
+#include "host/densify/dense_window.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace tg::densify {
+
+DenseWindow::DenseWindow(WindowConfig config) : config_(config), slots_(static_cast<size_t>(std::max(1, config.frames))) {}
+
+void DenseWindow::clear() {
+  count_ = 0;
+  newest_ = 0;
+}
+
+size_t DenseWindow::points() const {
+  size_t n = 0;
+  for (size_t k = 0; k < count_; ++k) n += slots_[(newest_ + slots_.size() - k) % slots_.size()].xyz_m.size();
+  return n;
+}
+
+int64_t DenseWindow::newest_ns() const { return count_ ? slots_[newest_].time_ns : std::numeric_limits<int64_t>::min(); }
+
+InsertStatus DenseWindow::insert(const FramePoints& f) {
+  if (count_ > 0 && f.time_ns <= slots_[newest_].time_ns) return InsertStatus::kOutOfOrder;
+  size_t finite = 0;
+  for (const auto& p : f.xyz_m) finite += p.allFinite() ? 1 : 0;
+  if (finite == 0) return InsertStatus::kEmpty;
+  // The slot after the newest is the oldest (or unused): reuse its buffers.
+  const size_t s = count_ == 0 ? 0 : (newest_ + 1) % slots_.size();
+  Slot& slot = slots_[s];
+  slot.time_ns = f.time_ns;
+  slot.world_from_vehicle = f.world_from_vehicle;
+  slot.xyz_m.clear();
+  slot.reflectivity.clear();
+  slot.tag.clear();
+  slot.head_end.clear();
+  const size_t cap = static_cast<size_t>(config_.max_points_per_frame);
+  InsertStatus status = InsertStatus::kInserted;
+  for (size_t i = 0; i < f.xyz_m.size(); ++i) {
+    if (!f.xyz_m[i].allFinite()) continue;
+    if (slot.xyz_m.size() >= cap) {
+      truncated_ += 1;
+      status = InsertStatus::kTruncated;
+      continue;
+    }
+    slot.xyz_m.push_back(f.xyz_m[i].cast<float>());
+    slot.reflectivity.push_back(i < f.reflectivity.size() ? f.reflectivity[i] : 0);
+    slot.tag.push_back(i < f.tag.size() ? f.tag[i] : 0);
+    slot.head_end.push_back(i < f.head_end.size() ? f.head_end[i] : 1);
+  }
+  newest_ = s;
+  count_ = std::min(count_ + 1, slots_.size());
+  return status;
+}
+
+void DenseWindow::dense_map(const Eigen::Isometry3d& world_from_vehicle, int64_t time_ns, std::vector<DensePoint>& out) const {
+  out.clear();
+  out.reserve(points());
+  const Eigen::Isometry3d now_from_world = world_from_vehicle.inverse();
+  for (size_t k = 0; k < count_; ++k) {
+    const Slot& slot = slots_[(newest_ + slots_.size() - k) % slots_.size()];
+    // Composed in double, applied in float: the relative transform is small and local.
+    const Eigen::Isometry3f now_from_frame = (now_from_world * slot.world_from_vehicle).cast<float>();
+    const auto age = static_cast<int32_t>(std::clamp<int64_t>(time_ns - slot.time_ns, INT32_MIN, INT32_MAX));
+    for (size_t i = 0; i < slot.xyz_m.size(); ++i) {
+      out.push_back({now_from_frame * slot.xyz_m[i], age, slot.reflectivity[i], slot.tag[i], slot.head_end[i],
+                     static_cast<uint8_t>(k)});
+    }
+  }
+}
+
+}  // namespace tg::densify

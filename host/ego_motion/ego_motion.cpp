@@ -1,0 +1,182 @@
+#include "host/ego_motion/ego_motion.hpp"
+
+#include <cmath>
+
+#include "host/ego_motion/deskew.hpp"
+#include "host/ego_motion/downsample.hpp"
+
+namespace tg::ego {
+namespace {
+
+Eigen::Isometry3d exp_se3(const Vector6d& xi) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  const Eigen::Vector3d w = xi.head<3>();
+  if (w.norm() > 0) t.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+  t.translation() = xi.tail<3>();
+  return t;
+}
+
+Vector6d log_se3(const Eigen::Isometry3d& t) {
+  Vector6d xi;
+  const Eigen::AngleAxisd aa(t.linear());
+  xi.head<3>() = aa.angle() * aa.axis();
+  xi.tail<3>() = t.translation();
+  return xi;
+}
+
+std::vector<Eigen::Vector3d> transformed(const std::vector<Eigen::Vector3d>& points, const Eigen::Isometry3d& t) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(points.size());
+  for (const auto& p : points) out.push_back(t * p);
+  return out;
+}
+
+}  // namespace
+
+std::string_view to_string(Status s) {
+  switch (s) {
+    case Status::kOk: return "ok";
+    case Status::kInitialised: return "initialised";
+    case Status::kOdometryGap: return "odometry gap: constant-velocity prior";
+    case Status::kRegistrationFailed: return "registration failed: prior used, map unchanged";
+    case Status::kEmptyFrame: return "empty frame: rejected";
+    case Status::kOutOfOrder: return "frame out of time order: rejected";
+  }
+  return "unknown";
+}
+
+EgoMotion::EgoMotion(EgoMotionConfig config)
+    : config_(std::move(config)), map_(config_.level_voxels_m, config_.voxel, config_.map_keyframes) {}
+
+void EgoMotion::reset() {
+  map_.clear();
+  initialised_ = false;
+  velocity_.setZero();
+  odometry_valid_ = false;
+}
+
+EgoMotionResult EgoMotion::update(Scan scan, const decision::Motion& odometry) {
+  EgoMotionResult out;
+  out.time_ns = scan.time_ns;
+  out.world_from_vehicle = pose_;
+  if (initialised_ && scan.time_ns <= time_ns_) {
+    out.status = Status::kOutOfOrder;
+    return out;
+  }
+  // Non-finite points are skipped everywhere below; they keep their index so that the caller's
+  // per-point attributes stay aligned with deskewed_m.
+  std::vector<Eigen::Vector3d> finite;
+  finite.reserve(scan.points_m.size());
+  for (const auto& p : scan.points_m) {
+    if (p.allFinite()) finite.push_back(p);
+  }
+  out.points = static_cast<int>(finite.size());
+  out.points_not_finite = static_cast<int>(scan.points_m.size() - finite.size());
+  if (finite.empty()) {
+    out.status = Status::kEmptyFrame;
+    return out;
+  }
+
+  // 1. Prior: odometry along the track, constant velocity for the rest.
+  const Prior prior = predict(scan.time_ns, odometry);
+  out.prior = prior.pose;
+  out.odometry_used = prior.odometry_used;
+  // 2. Deskew the full-resolution scan with the prior's velocity.
+  if (config_.deskew) deskew(scan.points_m, scan.dt_ns, prior.velocity);
+  out.deskewed_m = std::move(scan.points_m);
+
+  if (!initialised_) {
+    pose_ = prior.pose;
+    time_ns_ = scan.time_ns;
+    initialised_ = true;
+    odometry_valid_ = odometry.valid;
+    chainage_m_ = odometry.chainage_m;
+    add_keyframe(out.deskewed_m, pose_);
+    out.world_from_vehicle = pose_;
+    out.keyframe = true;
+    out.status = Status::kInitialised;
+    return out;
+  }
+
+  // 3. Register the downsampled scan to the local map, starting from the prior.
+  std::vector<Eigen::Vector3d> keypoints;
+  {
+    std::vector<Eigen::Vector3d> usable;
+    usable.reserve(out.deskewed_m.size());
+    for (const auto& p : out.deskewed_m) {
+      if (p.allFinite()) usable.push_back(p);
+    }
+    keypoints = voxel_downsample(usable, config_.registration_voxel_m);
+  }
+  out.registration = align(keypoints, map_.levels(), prior.pose, config_.registration);
+  out.correction_m = (out.registration.T_target_source.translation() - prior.pose.translation()).norm();
+
+  // 4. Accept or fall back to the prior; a distrusted scan never enters the map.
+  const bool ok = trusted(out.registration, out.correction_m);
+  const Eigen::Isometry3d pose = ok ? out.registration.T_target_source : prior.pose;
+  const double dt_s = static_cast<double>(scan.time_ns - time_ns_) * 1e-9;
+  velocity_ = log_se3(pose_.inverse() * pose) / dt_s;
+  pose_ = pose;
+  time_ns_ = scan.time_ns;
+  odometry_valid_ = odometry.valid;
+  chainage_m_ = odometry.chainage_m;
+  out.world_from_vehicle = pose_;
+  out.velocity = velocity_;
+  out.status = !ok ? Status::kRegistrationFailed : prior.odometry_used ? Status::kOk : Status::kOdometryGap;
+
+  // 5. Update the local map when the train has moved on.
+  if (ok && needs_keyframe(pose_)) {
+    add_keyframe(out.deskewed_m, pose_);
+    out.keyframe = true;
+  }
+  return out;
+}
+
+EgoMotion::Prior EgoMotion::predict(int64_t time_ns, const decision::Motion& odometry) const {
+  Prior p{pose_, Vector6d::Zero(), false};
+  if (!initialised_) {
+    // The world frame starts on the track at the odometry's chainage, so that world x ~ chainage.
+    p.pose = Eigen::Isometry3d::Identity();
+    if (odometry.valid) p.pose.translation().x() = odometry.chainage_m;
+    if (odometry.valid) p.velocity(3) = odometry.direction * odometry.speed_m_s;
+    p.odometry_used = odometry.valid;
+    return p;
+  }
+  const double dt_s = static_cast<double>(time_ns - time_ns_) * 1e-9;
+  Vector6d xi = velocity_ * dt_s;
+  if (dt_s > config_.max_scan_gap_s) xi.setZero();  // too long ago to extrapolate
+  if (odometry.valid && odometry_valid_) {
+    // CAN odometry observes the along-track motion: it replaces the constant-velocity guess there.
+    xi(3) = odometry.chainage_m - chainage_m_;
+    p.odometry_used = true;
+  }
+  p.pose = pose_ * exp_se3(xi);
+  p.velocity = xi / dt_s;
+  if (odometry.valid) p.velocity(3) = odometry.direction * odometry.speed_m_s;
+  return p;
+}
+
+bool EgoMotion::trusted(const RegistrationResult& r, double correction_m) const {
+  if (r.points == 0 || r.inliers < config_.min_inlier_fraction * r.points) return false;
+  if (!(r.rms_point_to_plane_m <= config_.max_rms_m)) return false;
+  if (!r.T_target_source.matrix().allFinite()) return false;
+  return correction_m <= config_.max_correction_m;
+}
+
+bool EgoMotion::needs_keyframe(const Eigen::Isometry3d& pose) const {
+  const Eigen::Isometry3d d = last_keyframe_pose_.inverse() * pose;
+  const double angle_deg = Eigen::AngleAxisd(d.linear()).angle() * 180.0 / M_PI;
+  return d.translation().norm() >= config_.keyframe_spacing_m || angle_deg >= config_.keyframe_rotation_deg;
+}
+
+void EgoMotion::add_keyframe(const std::vector<Eigen::Vector3d>& deskewed, const Eigen::Isometry3d& pose) {
+  std::vector<Eigen::Vector3d> usable;
+  usable.reserve(deskewed.size());
+  for (const auto& p : deskewed) {
+    if (p.allFinite()) usable.push_back(p);
+  }
+  map_.add_keyframe(transformed(voxel_downsample(usable, config_.map_voxel_m), pose));
+  last_keyframe_pose_ = pose;
+}
+
+}  // namespace tg::ego

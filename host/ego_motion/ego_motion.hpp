@@ -1,0 +1,108 @@
+// Ego-motion of the train, one estimate for all heads (they are rigid on it): a prior from CAN
+// odometry along the track and a constant-velocity model for the rest, refined by registering the
+// scan to the local map, with the prior kept along the directions the scan does not observe.
+// Pure: time and odometry are inputs. The vehicle x axis points towards increasing chainage (end A).
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "host/decision/decision.hpp"
+#include "host/ego_motion/local_map.hpp"
+#include "host/ego_motion/registration.hpp"
+
+namespace tg::config {
+class Node;
+}
+
+namespace tg::ego {
+
+enum class Status : uint8_t {
+  kOk = 0,                  // registered; degenerate directions (if any) took the prior
+  kInitialised = 1,         // first scan: it starts the map
+  kOdometryGap = 2,         // registered, but the prior had no odometry (constant velocity only)
+  kRegistrationFailed = 3,  // the registration was not trusted: the prior is the pose, map unchanged
+  kEmptyFrame = 4,          // no usable point: rejected, state unchanged
+  kOutOfOrder = 5,          // not newer than the last scan: rejected, state unchanged
+};
+std::string_view to_string(Status s);
+// The scan changed the pose estimate (it was not rejected).
+inline bool accepted(Status s) { return s != Status::kEmptyFrame && s != Status::kOutOfOrder; }
+
+struct EgoMotionConfig {
+  double registration_voxel_m = 0.3;  // source downsampling for registration
+  double map_voxel_m = 0.1;           // keyframe downsampling before it enters the local map
+  std::vector<double> level_voxels_m = {1.0, 0.5};  // local map levels, coarse to fine
+  GaussianMapConfig voxel;            // voxel_m is set per level
+  RegistrationConfig registration;
+  int map_keyframes = 10;
+  double keyframe_spacing_m = 1.0;    // a new keyframe when the train moved this far ...
+  double keyframe_rotation_deg = 2.0; // ... or turned this much since the last one
+  double min_inlier_fraction = 0.3;   // below: registration failed
+  double max_rms_m = 0.15;            // score above this: registration failed
+  double max_correction_m = 0.5;      // registration moved the prior more than this: failed
+  double max_scan_gap_s = 1.0;        // beyond: the constant-velocity model is not trusted
+  bool deskew = true;
+};
+
+EgoMotionConfig parse_ego_motion_config(config::Node& node);
+
+struct Scan {
+  int64_t time_ns = 0;                     // reference time: the pose is estimated for this instant
+  std::vector<Eigen::Vector3d> points_m;   // vehicle frame, as measured
+  std::vector<int32_t> dt_ns;              // each point's time minus time_ns (<= 0 usually)
+};
+
+struct EgoMotionResult {
+  Status status = Status::kEmptyFrame;
+  int64_t time_ns = 0;
+  Eigen::Isometry3d world_from_vehicle = Eigen::Isometry3d::Identity();  // at time_ns
+  Eigen::Isometry3d prior = Eigen::Isometry3d::Identity();               // the prediction
+  Vector6d velocity = Vector6d::Zero();    // [rad/s; m/s], vehicle axes, after this scan
+  bool odometry_used = false;
+  bool keyframe = false;                   // the scan entered the local map
+  int points = 0;                          // finite points of the scan
+  int points_not_finite = 0;
+  double correction_m = 0;                 // translation between prior and result
+  RegistrationResult registration;         // registration.points == 0 when not run
+  std::vector<Eigen::Vector3d> deskewed_m; // the scan at full resolution, vehicle frame at time_ns
+};
+
+class EgoMotion {
+ public:
+  explicit EgoMotion(EgoMotionConfig config = {});
+  EgoMotionResult update(Scan scan, const decision::Motion& odometry);
+  void reset();
+
+  bool initialised() const { return initialised_; }
+  const Eigen::Isometry3d& world_from_vehicle() const { return pose_; }
+  int64_t time_ns() const { return time_ns_; }
+  const LocalMap& local_map() const { return map_; }
+  const EgoMotionConfig& config() const { return config_; }
+
+ private:
+  struct Prior {
+    Eigen::Isometry3d pose;
+    Vector6d velocity;
+    bool odometry_used;
+  };
+  Prior predict(int64_t time_ns, const decision::Motion& odometry) const;
+  bool trusted(const RegistrationResult& r, double correction_m) const;
+  bool needs_keyframe(const Eigen::Isometry3d& pose) const;
+  void add_keyframe(const std::vector<Eigen::Vector3d>& deskewed, const Eigen::Isometry3d& pose);
+
+  EgoMotionConfig config_;
+  LocalMap map_;
+  bool initialised_ = false;
+  int64_t time_ns_ = 0;
+  Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d last_keyframe_pose_ = Eigen::Isometry3d::Identity();
+  Vector6d velocity_ = Vector6d::Zero();
+  bool odometry_valid_ = false;
+  double chainage_m_ = 0;
+};
+
+}  // namespace tg::ego

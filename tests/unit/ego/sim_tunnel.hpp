@@ -1,0 +1,57 @@
+// Simulated tunnel sequences with exact truth for the ego-motion tests and the registration
+// benchmark: the foundation's TunnelWorld and SimLidar, heads on the train, CAN-like odometry with a
+// scale error, and optionally lining features (catenary cantilevers, brackets) at given spacings.
+#pragma once
+
+#include <Eigen/Geometry>
+
+#include <memory>
+#include <vector>
+
+#include "firmware/sim/sim_lidar.hpp"
+#include "firmware/sim/tunnel_world.hpp"
+#include "host/decision/decision.hpp"
+#include "host/ego_motion/ego_motion.hpp"
+
+namespace tg::test {
+
+struct SimTunnelConfig {
+  double speed_m_s = 10.0 / 3.6;
+  double odometry_scale = 1.0;          // 1.01: the odometry reads 1 % long
+  double start_chainage_m = 100.0;
+  double feature_spacing_m = 0.0;       // 0: a smooth tube; else a cantilever every this many metres
+  double bracket_spacing_m = 0.0;       // 0: none; else a small bracket on the arch every this many metres
+  double range_sigma_m = 0.02;
+  double max_range_m = 60.0;
+  std::vector<Eigen::Isometry3d> heads;  // vehicle_from_lidar; empty: the demo's F1 head
+  uint64_t seed = 7;
+};
+
+struct SimScan {
+  ego::Scan scan;                              // all heads, vehicle frame, times relative to scan.time_ns
+  Eigen::Isometry3d truth_world_from_vehicle;  // at scan.time_ns
+  decision::Motion odometry;                   // at scan.time_ns, with the configured scale error
+  int points_per_head = 0;
+};
+
+class SimTunnel {
+ public:
+  explicit SimTunnel(SimTunnelConfig config);
+  SimScan scan(int64_t n);  // scan n ends at epoch + (n + 1) * 100 ms
+  const SimTunnelConfig& config() const { return config_; }
+  const sim::TunnelWorld& world() const { return *world_; }
+  // Radial distance of a world point from the arch surface (metres, + inside), for wall thickness.
+  double arch_residual_m(const Eigen::Vector3d& world_point) const;
+
+ private:
+  SimTunnelConfig config_;
+  std::unique_ptr<sim::TunnelWorld> world_;
+  sim::ConstantSpeedMotion motion_;
+  std::vector<std::unique_ptr<sim::SimLidar>> lidars_;
+};
+
+// The demo's head F1 (deploy/config/demo/head-F1.yaml): 4.5 m up, tilted 20 deg up at the vault.
+Eigen::Isometry3d demo_head_f1();
+Eigen::Isometry3d demo_head_f2();
+
+}  // namespace tg::test
