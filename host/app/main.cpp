@@ -103,6 +103,7 @@ int run_host(int argc, char** argv) {
   safety::Verdict verdict = monitor.evaluate(clock::monotonic_ns());
   bool was_failsafe = false;
   pipeline::CycleOutput last_cycle;
+  std::array<int32_t, 4> last_logged_retraction{};
   int64_t next_arm_publish = 0, next_status = 0;
   spdlog::info("host: {} head(s), Modbus {}", head_ids.size(),
                cfg.modbus_enabled ? cfg.modbus.host + ":" + std::to_string(cfg.modbus.port) : std::string("disabled"));
@@ -151,6 +152,13 @@ int run_host(int argc, char** argv) {
       risk.failsafe_reason = verdict.text;
       bus.publish(channel::kRisk, risk);
       if (link) link->set_command(output::to_host_command(last_cycle, ++sequence, verdict.reasons), now);
+      // Every change of the command goes into the log with what caused it.
+      if (last_cycle.command.retraction_mm != last_logged_retraction) {
+        const auto& r = last_cycle.command.retraction_mm;
+        spdlog::info("command: retraction arm {} / antennas {} {} {} mm{}{}", r[0], r[1], r[2], r[3],
+                     last_cycle.command.reason.empty() ? "" : " -- ", last_cycle.command.reason);
+        last_logged_retraction = r;
+      }
     }
     ready.clear();
 
