@@ -20,16 +20,9 @@ Degeneracy analyse_degeneracy(const Matrix6d& H, const DegeneracyConfig& config)
     d.degenerate_count = 6;
     return d;
   }
-  Matrix6d inverse = Matrix6d::Zero();
   for (int i = 0; i < 6; ++i) {
-    if (d.eigenvalues(i) < config.min_eigen_ratio * largest) {
-      ++d.degenerate_count;
-      continue;
-    }
-    inverse += d.eigenvectors.col(i) * d.eigenvectors.col(i).transpose() / d.eigenvalues(i);
+    if (d.eigenvalues(i) < config.min_eigen_ratio * largest) ++d.degenerate_count;
   }
-  // delta = -H^+ g restricted to the observed subspace, back in the original coordinates.
-  d.step = s_inv.asDiagonal() * inverse * s_inv.asDiagonal();
   if (d.degenerate_count > 0) {
     const auto U = d.eigenvectors.leftCols(d.degenerate_count);
     for (int axis = 0; axis < 6; ++axis) {
@@ -37,6 +30,20 @@ Degeneracy analyse_degeneracy(const Matrix6d& H, const DegeneracyConfig& config)
     }
   }
   return d;
+}
+
+Vector6d observed_step(const Degeneracy& d, const Matrix6d& H, const Vector6d& b, const DegeneracyConfig& config) {
+  const int observed = 6 - d.degenerate_count;
+  if (observed <= 0) return Vector6d::Zero();
+  Vector6d s;
+  s << config.lever_m, config.lever_m, config.lever_m, 1, 1, 1;
+  const Vector6d s_inv = s.cwiseInverse();
+  const Matrix6d Hs = s_inv.asDiagonal() * H * s_inv.asDiagonal();
+  const Vector6d bs = s_inv.cwiseProduct(b);
+  const Eigen::MatrixXd U = d.eigenvectors.rightCols(observed);
+  const Eigen::MatrixXd A = U.transpose() * Hs * U;
+  const Eigen::VectorXd y = A.ldlt().solve(-(U.transpose() * bs));
+  return s_inv.cwiseProduct(U * y);
 }
 
 }  // namespace tg::ego

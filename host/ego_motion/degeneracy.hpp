@@ -24,9 +24,6 @@ struct Degeneracy {
   Eigen::Matrix<double, 6, 1> eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();  // scaled H, ascending
   Matrix6d eigenvectors = Matrix6d::Identity();  // columns, in scaled coordinates [lever*rad; m]
   int degenerate_count = 0;                      // the first degenerate_count eigenvectors
-  // The solver's update restricted to the observed subspace: delta = step * (-gradient) in the
-  // original coordinates. Zero along degenerate directions.
-  Matrix6d step = Matrix6d::Zero();
   // Bit i set: the unit axis i ([rx ry rz tx ty tz]) lies mostly (> 0.5 of its length squared) in
   // the degenerate subspace, e.g. bit 3 for along-track (vehicle x) in a straight tunnel.
   uint8_t degenerate_axes = 0;
@@ -35,5 +32,10 @@ struct Degeneracy {
 
 // H: Hessian in the vehicle frame (or any frame whose axes the caller knows), [rotation; translation].
 Degeneracy analyse_degeneracy(const Matrix6d& H, const DegeneracyConfig& config);
+
+// The Gauss-Newton step -H^-1 b restricted to the directions d found observed: zero along the
+// degenerate ones, so that whatever the solver started from (the prior) is kept there. H and b may
+// include prior terms beyond the Hessian d was computed from.
+Vector6d observed_step(const Degeneracy& d, const Matrix6d& H, const Vector6d& b, const DegeneracyConfig& config);
 
 }  // namespace tg::ego

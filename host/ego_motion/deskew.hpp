@@ -3,7 +3,7 @@
 // At 5 km/h a 100 ms frame spans 14 cm: without this the dense map would be smeared by as much.
 #pragma once
 
-#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <cstdint>
 #include <vector>

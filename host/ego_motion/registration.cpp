@@ -92,7 +92,7 @@ RegistrationResult align(const std::vector<Eigen::Vector3d>& source, const std::
       // The degeneracy of a Hessian does not depend on the axes it is written in, so analyse and
       // solve on world-aligned axes; the result is rotated to the scan's axes at the end.
       const Degeneracy d = analyse_degeneracy(l.H, plain);
-      const Vector6d delta = -d.step * l.b;
+      const Vector6d delta = observed_step(d, l.H, l.b, plain);
       if (!delta.allFinite()) break;
       const Eigen::Vector3d omega = delta.head<3>();
       Eigen::Isometry3d step = Eigen::Isometry3d::Identity();

@@ -324,6 +324,12 @@ int main(int argc, char** argv) {
     featured.config.bracket_spacing_m = 10.0;
     featured.config.seed = 19;
     cases.push_back(featured);
+    SimCase rich{"sim_straight_feature_rich", {}};
+    rich.config.odometry_scale = 1.01;
+    rich.config.feature_spacing_m = 1.0;  // the degeneracy test's feature-rich tunnel
+    rich.config.bracket_spacing_m = 0.2;
+    rich.config.seed = 23;
+    cases.push_back(rich);
   }
   if (smoke) cases.resize(1);
   for (const auto& c : cases) {
