@@ -18,6 +18,8 @@ namespace tg {
 
 class Bus {
  public:
+  static constexpr int kSubscriptionQueueMessages = 1000;
+
   struct ChannelCounters {
     int64_t received = 0;   // messages decoded and handed on
     int64_t malformed = 0;  // messages dropped because they did not decode as the subscribed type
@@ -50,7 +52,10 @@ class Bus {
       h(ch, msg, recv_ns);
       return true;
     };
-    lcm_.subscribeFunction(std::string(channel), &Bus::on_raw, sub.get());
+    lcm::Subscription* lcm_sub = lcm_.subscribeFunction(std::string(channel), &Bus::on_raw, sub.get());
+    // LCM queues at most 30 undelivered messages per subscription and drops the rest; one LiDAR frame
+    // is 36 chunks (a 128-beam Ouster) and a busy handler lets a few frames pile up.
+    if (lcm_sub != nullptr) lcm_sub->setQueueCapacity(kSubscriptionQueueMessages);
     subscriptions_.push_back(std::move(sub));
   }
 
