@@ -31,7 +31,7 @@ HeadConfig parse_head_config(config::Node& root) {
   c.heartbeat_hz = root.number("heartbeat_hz", {1, 100, "Hz"}, 10.0);
 
   auto lidar = root.map("lidar");
-  c.lidar.driver = lidar.choice("driver", {"sim"});
+  c.lidar.driver = lidar.choice("driver", {"sim", "ouster", "livox", "pcap"});
   auto mount = lidar.map("mount");
   c.lidar.vehicle_from_lidar = parse_mount(mount);
   if (auto sim = lidar.optional_map("sim")) {
@@ -44,6 +44,7 @@ HeadConfig parse_head_config(config::Node& root) {
     c.lidar.sim.seed = static_cast<uint64_t>(sim->integer("seed", {0, 1e15}, 1));
     sim->finish();
   }
+  parse_lidar_driver(lidar, c.lidar.driver, c.lidar.drivers);
   lidar.finish();
 
   if (auto odom = root.optional_map("odometry")) {
@@ -65,6 +66,8 @@ HeadConfig parse_head_config(config::Node& root) {
 HeadConfig load_head_config(const std::string& path) {
   auto root = config::Node::load_file(path);
   HeadConfig c = parse_head_config(root);
+  // Driver files (metadata, captures) are relative to the configuration file too.
+  resolve_lidar_paths(c.lidar.drivers, std::filesystem::path(path).parent_path().string());
   // A relative scenario path is relative to the configuration file, so a config folder moves whole.
   if (!c.scenario_path.empty() && c.scenario_path.front() != '/') {
     c.scenario_path = (std::filesystem::path(path).parent_path() / c.scenario_path).lexically_normal().string();

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "firmware/head/driver_config.hpp"
 #include "firmware/sim/sim_lidar.hpp"
 
 namespace tg::config {
@@ -20,9 +21,10 @@ struct HeadConfig {
   std::string scenario_path;  // simulated world, needed when any driver is "sim"
 
   struct Lidar {
-    std::string driver;       // "sim" (livox, ouster, pcap: sensor-head drivers issue)
+    std::string driver;       // "sim", "ouster", "livox", "pcap"
     Eigen::Isometry3d vehicle_from_lidar = Eigen::Isometry3d::Identity();
     sim::SimLidarConfig sim;
+    LidarDriverConfigs drivers;  // the section of the chosen real driver
   } lidar;
 
   struct Odometry {

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <memory>
+#include <mutex>
 #include <thread>
 
 #include "common/bus.hpp"
@@ -28,6 +29,9 @@ struct LidarStats {
   std::atomic<int64_t> frames{0};
   std::atomic<int64_t> chunks{0};
   std::atomic<int64_t> last_frame_monotonic_ns{0};
+  // The driver's counters, copied by the LiDAR thread (drivers are not thread-safe).
+  std::mutex mutex;
+  lidar::SourceCounters counters;
 };
 
 int run_head(int argc, char** argv) {
@@ -75,7 +79,17 @@ int run_head(int argc, char** argv) {
     head::FrameIdentity id{cfg.head_id, boot_ns, 0, cfg.lidar.vehicle_from_lidar};
     while (!process::stop_requested()) {
       auto frame = lidar_source->next_frame(100);
-      if (!frame) continue;
+      {
+        const std::lock_guard lock(stats.mutex);
+        stats.counters = lidar_source->counters();
+      }
+      if (!frame) {
+        if (lidar_source->finished()) {
+          spdlog::info("lidar: {} finished; stopping", lidar_source->device());
+          process::request_stop();
+        }
+        continue;
+      }
       for (const auto& chunk : head::chunk_frame(*frame, id)) bus.publish(lidar_channel, chunk);
       ++id.frame_id;
       stats.frames.fetch_add(1);
@@ -87,6 +101,7 @@ int run_head(int argc, char** argv) {
                                static_cast<int64_t>(1e9 / cfg.heartbeat_hz));
   const int64_t odom_period_ns = static_cast<int64_t>(1e9 / cfg.odometry.rate_hz);
   int64_t next_odom = clock::monotonic_ns(), next_status = clock::monotonic_ns();
+  int64_t last_problem_count = 0;
   spdlog::info("head {} publishing {} ({} lidar){}", cfg.head_id, lidar_channel, lidar_source->driver(),
                odometry ? " and TG_ODOM" : "");
   while (process::sleep_ms(5)) {
@@ -104,15 +119,26 @@ int run_head(int argc, char** argv) {
                    lidar_ok ? "" : (last == 0 ? "waiting for the first LiDAR frame"
                                                : "lidar: no frame for " + std::to_string(silent_ms) + " ms"));
     if (now >= next_status) {
-      const auto c = lidar_source->counters();
+      lidar::SourceCounters c;
+      {
+        const std::lock_guard lock(stats.mutex);
+        c = stats.counters;
+      }
+      // Degraded: delivering, but the device sent something wrong or lost data since the last report.
+      const bool new_problems = c.malformed + c.mismatched + c.lost + c.clock_steps > last_problem_count;
+      last_problem_count = c.malformed + c.mismatched + c.lost + c.clock_steps;
       tg::device_status s{};
       s.timestamp_ns = clock::now_ns();
       s.head_id = cfg.head_id;
       s.kind = tg::device_status::KIND_LIDAR;
       s.driver = lidar_source->driver();
       s.device = lidar_source->device();
-      s.state = lidar_ok ? tg::device_status::STATE_OK : tg::device_status::STATE_LOST;
-      s.detail = lidar_ok ? "" : "no frame";
+      s.state = !lidar_ok ? tg::device_status::STATE_LOST
+                : new_problems ? tg::device_status::STATE_DEGRADED
+                               : tg::device_status::STATE_OK;
+      s.detail = !lidar_ok ? "no frame" + (c.last_problem.empty() ? "" : "; last: " + c.last_problem)
+                 : new_problems ? c.last_problem : "";
+      if (c.mismatched > 0 && lidar_ok) s.detail += " (" + std::to_string(c.mismatched) + " packets mismatched)";
       s.packets = c.packets;
       s.lost = c.lost;
       s.reordered = c.reordered;
