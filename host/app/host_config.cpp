@@ -29,6 +29,8 @@ HostConfig parse_host_config(config::Node& root) {
   }
   c.frame_pairing_ms = static_cast<int>(root.integer("frame_pairing_ms", {0, 1000, "ms"}, c.frame_pairing_ms));
   if (auto r = root.optional_map("roi")) c.pipeline.roi = roi::parse_roi_config(*r);
+  if (auto e = root.optional_map("ego_motion")) c.pipeline.ego_motion = ego::parse_ego_motion_config(*e);
+  if (auto d = root.optional_map("densify")) c.pipeline.window = densify::parse_window_config(*d);
   auto env = root.map("envelope");
   c.pipeline.envelope = envelope::parse_envelope_config(env);
   if (auto d = root.optional_map("decision")) c.pipeline.decision = decision::parse_decision_config(*d);

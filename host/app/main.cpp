@@ -20,6 +20,7 @@
 #include "common/heartbeat.hpp"
 #include "common/process.hpp"
 #include "host/app/host_config.hpp"
+#include "host/ego_motion/ego_motion_message.hpp"
 #include "host/ingest/frame_assembler.hpp"
 #include "host/ingest/odometry_buffer.hpp"
 #include "host/output/messages.hpp"
@@ -41,6 +42,7 @@ struct Summary {
   int64_t odometry_rejected = 0;
   int64_t failsafe_episodes = 0;
   std::map<std::string, int64_t> failsafe_reasons;  // first text of each episode
+  std::map<std::string, int64_t> ego_status;        // cycles per ego-motion status
   int32_t max_retraction_mm[4] = {0, 0, 0, 0};
 };
 
@@ -137,7 +139,9 @@ int run_host(int argc, char** argv) {
       }
       in.motion = odometry.at(in.time_ns);
       in.retraction_mm = retraction;
+      const int64_t process_start_ns = clock::monotonic_ns();
       last_cycle = pipe.process(in);
+      const double process_ms = static_cast<double>(clock::monotonic_ns() - process_start_ns) * 1e-6;
       ++cycle;
       ++summary.cycles;
       if (!last_cycle.obstacles.empty()) ++summary.cycles_with_obstacles;
@@ -147,6 +151,12 @@ int run_host(int argc, char** argv) {
         summary.max_retraction_mm[a] = std::max(summary.max_retraction_mm[a], last_cycle.command.retraction_mm[static_cast<size_t>(a)]);
       }
       bus.publish(channel::kObstacles, output::to_obstacle_list(last_cycle, cycle));
+      bus.publish(channel::kEgoMotion, ego::to_message(last_cycle.ego, cycle, static_cast<int>(pipe.dense_map().size()),
+                                                       last_cycle.map_frames, process_ms));
+      if (++summary.ego_status[std::string(ego::to_string(last_cycle.ego.status))] == 1 &&
+          last_cycle.ego.status != ego::Status::kOk && last_cycle.ego.status != ego::Status::kInitialised) {
+        spdlog::warn("ego-motion: {} (first time)", ego::to_string(last_cycle.ego.status));
+      }
       auto risk = output::to_risk_decision(last_cycle, cycle);
       risk.failsafe = verdict.failsafe();
       risk.failsafe_reason = verdict.text;
@@ -183,7 +193,8 @@ int run_host(int argc, char** argv) {
     }
 
     if (now >= next_arm_publish && link) {
-      next_arm_publish = now + 100 * clock::kNsPerMs;
+      next_arm_publish = now - next_arm_publish > 200 * clock::kNsPerMs ? now + 100 * clock::kNsPerMs
+                                                                         : next_arm_publish + 100 * clock::kNsPerMs;
       tg::arm_state s{};
       s.timestamp_ns = clock::now_ns();
       const auto arm = link->arm();
@@ -254,6 +265,7 @@ int run_host(int argc, char** argv) {
                    {"errors", st.errors}, {"connects", st.connects}, {"pipeline_stale", st.pipeline_stale}};
     j["failsafe_episodes"] = summary.failsafe_episodes;
     j["failsafe_reasons"] = summary.failsafe_reasons;
+    j["ego_motion_status"] = summary.ego_status;
     j["lcm_malformed"] = bus.malformed_total();
     j["unknown_head_chunks"] = summary.unknown_head_chunks;
     j["odometry_rejected"] = summary.odometry_rejected;

@@ -3,7 +3,17 @@
 #include <algorithm>
 #include <limits>
 
+#include "common/config.hpp"
+
 namespace tg::densify {
+
+WindowConfig parse_window_config(config::Node& n) {
+  WindowConfig c;
+  c.frames = static_cast<int>(n.integer("frames", {1, 100}, c.frames));
+  c.max_points_per_frame = static_cast<int>(n.integer("max_points_per_frame", {1000, 5'000'000}, c.max_points_per_frame));
+  n.finish();
+  return c;
+}
 
 DenseWindow::DenseWindow(WindowConfig config) : config_(config), slots_(static_cast<size_t>(std::max(1, config.frames))) {}
 

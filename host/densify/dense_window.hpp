@@ -9,6 +9,10 @@
 #include <cstdint>
 #include <vector>
 
+namespace tg::config {
+class Node;
+}
+
 namespace tg::densify {
 
 struct DensePoint {
@@ -24,6 +28,8 @@ struct WindowConfig {
   int frames = 10;                      // N: the reference system's 24,000 -> 240,000
   int max_points_per_frame = 400'000;   // beyond: the frame is truncated (counted)
 };
+
+WindowConfig parse_window_config(config::Node& node);
 
 enum class InsertStatus : uint8_t { kInserted, kTruncated, kOutOfOrder, kEmpty };
 

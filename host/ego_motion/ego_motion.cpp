@@ -45,6 +45,29 @@ std::string_view to_string(Status s) {
   return "unknown";
 }
 
+EgoMotionSummary summarise(const EgoMotionResult& r) {
+  EgoMotionSummary s;
+  s.status = r.status;
+  s.time_ns = r.time_ns;
+  s.world_from_vehicle = r.world_from_vehicle;
+  s.points = r.points;
+  s.points_not_finite = r.points_not_finite;
+  s.odometry_used = r.odometry_used;
+  s.keyframe = r.keyframe;
+  s.correction_m = r.correction_m;
+  s.speed_m_s = r.velocity(3);
+  const auto& g = r.registration;
+  s.keypoints = g.points;
+  s.score_m = g.rms_point_to_plane_m;
+  s.inlier_fraction = g.points > 0 ? static_cast<double>(g.inliers) / g.points : 0.0;
+  s.iterations = g.iterations;
+  s.converged = g.converged;
+  s.degenerate_axes = g.degeneracy.degenerate_axes;
+  s.degenerate_count = g.degeneracy.degenerate_count;
+  s.min_eigen_ratio = g.degeneracy.min_ratio();
+  return s;
+}
+
 EgoMotion::EgoMotion(EgoMotionConfig config)
     : config_(std::move(config)), map_(config_.level_voxels_m, config_.voxel, config_.map_keyframes) {}
 

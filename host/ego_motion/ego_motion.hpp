@@ -71,6 +71,28 @@ struct EgoMotionResult {
   std::vector<Eigen::Vector3d> deskewed_m; // the scan at full resolution, vehicle frame at time_ns
 };
 
+// What one scan's ego-motion was, in a few numbers: for the per-frame message and the logs.
+struct EgoMotionSummary {
+  Status status = Status::kEmptyFrame;
+  int64_t time_ns = 0;
+  Eigen::Isometry3d world_from_vehicle = Eigen::Isometry3d::Identity();
+  double score_m = 0;            // registration RMS point-to-plane distance of the inliers (smaller: better)
+  double inlier_fraction = 0;
+  int points = 0;                // finite points of the scan
+  int points_not_finite = 0;
+  int keypoints = 0;             // registered (downsampled) points
+  int iterations = 0;
+  bool converged = false;
+  bool odometry_used = false;
+  bool keyframe = false;
+  uint8_t degenerate_axes = 0;   // Degeneracy::degenerate_axes
+  int degenerate_count = 0;
+  double min_eigen_ratio = 0;    // smallest / largest eigenvalue of the scaled Hessian
+  double correction_m = 0;       // how far registration moved the prior
+  double speed_m_s = 0;          // along vehicle x
+};
+EgoMotionSummary summarise(const EgoMotionResult& r);
+
 class EgoMotion {
  public:
   explicit EgoMotion(EgoMotionConfig config = {});

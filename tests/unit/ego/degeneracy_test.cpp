@@ -34,8 +34,10 @@ TEST(Degeneracy, StraightSmoothTunnelLeavesAlongTrackUnobserved) {
   ASSERT_GT(r.inliers, 1000);
   EXPECT_GE(r.degeneracy.degenerate_count, 1);
   EXPECT_TRUE(r.degeneracy.degenerate_axes & kAlongTrack) << "along-track not found degenerate";
-  // The weakest direction is (mostly) the along-track translation.
-  EXPECT_GT(std::abs(r.degeneracy.eigenvectors(3, 0)), 0.9);
+  // The along-track axis lies (almost) wholly in the unobserved subspace. (The vault seen alone is
+  // an arc: the roll about its centre is unobserved too.)
+  const auto U = r.degeneracy.eigenvectors.leftCols(r.degeneracy.degenerate_count);
+  EXPECT_GT(U.row(3).squaredNorm(), 0.9);
 }
 
 TEST(Degeneracy, FeatureRichTunnelObservesAlongTrack) {

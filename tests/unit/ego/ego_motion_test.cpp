@@ -1,1 +1,208 @@
+// The ego-motion on simulated tunnel sequences with exact truth, and its behaviour on bad input: an
+// empty frame, NaNs, a frame out of time order and an odometry gap each give a clear status and never
+// corrupt the local map or the pose.
+#include "host/ego_motion/ego_motion.hpp"
+
 #include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "host/app/host_config.hpp"
+#include "host/pipeline/pipeline.hpp"
+#include "tests/support/test_env.hpp"
+#include "tests/unit/ego/sim_tunnel.hpp"
+
+namespace tg::ego {
+namespace {
+
+double along_error_m(const EgoMotionResult& r, const test::SimScan& s) {
+  return r.world_from_vehicle.translation().x() - s.truth_world_from_vehicle.translation().x();
+}
+
+TEST(EgoMotion, FollowsTheTrainInASmoothTunnelWithTheOdometryAlongTrack) {
+  test::SimTunnel sim({});
+  EgoMotion ego;
+  EgoMotionResult r;
+  test::SimScan s;
+  for (int k = 0; k < 30; ++k) {
+    s = sim.scan(k);
+    r = ego.update(std::move(s.scan), s.odometry);
+    ASSERT_TRUE(r.status == Status::kOk || (k == 0 && r.status == Status::kInitialised)) << k << ": " << to_string(r.status);
+  }
+  // Exact odometry: the along-track position is the odometry's; the rest is registration's.
+  EXPECT_NEAR(along_error_m(r, s), 0.0, 0.01);
+  const Eigen::Vector3d t = r.world_from_vehicle.translation() - s.truth_world_from_vehicle.translation();
+  EXPECT_LT(std::hypot(t.y(), t.z()), 0.03);
+  EXPECT_LT(Eigen::AngleAxisd(r.world_from_vehicle.linear()).angle(), 0.2 * M_PI / 180);
+  EXPECT_NEAR(r.velocity(3), 10.0 / 3.6, 0.05);
+}
+
+TEST(EgoMotion, KeepsTheOdometryScaleErrorAlongADegenerateTubeAndNoMore) {
+  test::SimTunnelConfig c;
+  c.odometry_scale = 1.01;
+  test::SimTunnel sim(c);
+  EgoMotion ego;
+  EgoMotionResult r;
+  test::SimScan s;
+  for (int k = 0; k < 40; ++k) {
+    s = sim.scan(k);
+    r = ego.update(std::move(s.scan), s.odometry);
+  }
+  // Registration alone slides by metres here (PCL NDT: -9 % in the benchmark); the prior is kept.
+  const double travelled = s.truth_world_from_vehicle.translation().x() - c.start_chainage_m;
+  EXPECT_NEAR(along_error_m(r, s) / travelled, 0.01, 0.002);
+}
+
+TEST(EgoMotion, BadInputGivesAClearStatusAndLeavesTheStateAlone) {
+  test::SimTunnel sim({});
+  EgoMotion ego;
+  for (int k = 0; k < 5; ++k) {
+    auto s = sim.scan(k);
+    ego.update(std::move(s.scan), s.odometry);
+  }
+  const Eigen::Isometry3d pose = ego.world_from_vehicle();
+  const int64_t time = ego.time_ns();
+  const size_t voxels = ego.local_map().voxels(), keyframes = ego.local_map().keyframes();
+  auto unchanged = [&] {
+    EXPECT_TRUE(ego.world_from_vehicle().isApprox(pose));
+    EXPECT_EQ(ego.time_ns(), time);
+    EXPECT_EQ(ego.local_map().voxels(), voxels);
+    EXPECT_EQ(ego.local_map().keyframes(), keyframes);
+  };
+  auto next = sim.scan(5);
+
+  Scan empty;
+  empty.time_ns = next.scan.time_ns;
+  EXPECT_EQ(ego.update(empty, next.odometry).status, Status::kEmptyFrame);
+  unchanged();
+
+  Scan nan = next.scan;
+  for (auto& p : nan.points_m) p = Eigen::Vector3d::Constant(std::nan(""));
+  const auto rn = ego.update(nan, next.odometry);
+  EXPECT_EQ(rn.status, Status::kEmptyFrame);
+  EXPECT_EQ(rn.points_not_finite, static_cast<int>(nan.points_m.size()));
+  unchanged();
+
+  Scan old = sim.scan(3).scan;
+  EXPECT_EQ(ego.update(old, next.odometry).status, Status::kOutOfOrder);
+  Scan same = sim.scan(4).scan;
+  EXPECT_EQ(ego.update(same, next.odometry).status, Status::kOutOfOrder);
+  unchanged();
+
+  // Some NaNs among good points: registered, the NaNs counted, none in the map or the output pose.
+  Scan partly = next.scan;
+  for (size_t i = 0; i < partly.points_m.size(); i += 10) partly.points_m[i].x() = std::nan("");
+  const auto rp = ego.update(partly, next.odometry);
+  EXPECT_EQ(rp.status, Status::kOk);
+  EXPECT_GT(rp.points_not_finite, 100);
+  EXPECT_TRUE(rp.world_from_vehicle.matrix().allFinite());
+  EXPECT_NEAR(along_error_m(rp, next), 0.0, 0.01);
+}
+
+TEST(EgoMotion, OdometryGapFallsBackToConstantVelocityAndSaysSo) {
+  test::SimTunnel sim({});
+  EgoMotion ego;
+  for (int k = 0; k < 10; ++k) {
+    auto s = sim.scan(k);
+    ego.update(std::move(s.scan), s.odometry);
+  }
+  test::SimScan s;
+  EgoMotionResult r;
+  for (int k = 10; k < 15; ++k) {
+    s = sim.scan(k);
+    decision::Motion none;  // invalid: CAN silent
+    r = ego.update(std::move(s.scan), none);
+    EXPECT_EQ(r.status, Status::kOdometryGap) << k;
+    EXPECT_FALSE(r.odometry_used);
+  }
+  // Constant speed in the simulator: the constant-velocity model carries the along-track motion.
+  EXPECT_NEAR(along_error_m(r, s), 0.0, 0.02);
+  // Odometry back: the first scan has no odometry increment yet, the next one does.
+  s = sim.scan(15);
+  EXPECT_EQ(ego.update(std::move(s.scan), s.odometry).status, Status::kOdometryGap);
+  s = sim.scan(16);
+  r = ego.update(std::move(s.scan), s.odometry);
+  EXPECT_EQ(r.status, Status::kOk);
+  EXPECT_NEAR(along_error_m(r, s), 0.0, 0.02);
+}
+
+TEST(EgoMotion, UntrustedRegistrationUsesThePriorAndLeavesTheMapAlone) {
+  test::SimTunnel sim({});
+  EgoMotionConfig c;
+  c.max_rms_m = 1e-6;  // nothing passes: every registration is distrusted
+  EgoMotion ego(c);
+  auto s0 = sim.scan(0);
+  EXPECT_EQ(ego.update(std::move(s0.scan), s0.odometry).status, Status::kInitialised);
+  const size_t keyframes = ego.local_map().keyframes();
+  for (int k = 1; k < 8; ++k) {
+    auto s = sim.scan(k);
+    const auto r = ego.update(std::move(s.scan), s.odometry);
+    EXPECT_EQ(r.status, Status::kRegistrationFailed);
+    EXPECT_TRUE(r.world_from_vehicle.isApprox(r.prior));
+    EXPECT_FALSE(r.keyframe);
+  }
+  EXPECT_EQ(ego.local_map().keyframes(), keyframes);
+}
+
+TEST(EgoMotion, LocalMapMemoryIsBoundedByItsKeyframes) {
+  test::SimTunnelConfig c;
+  c.speed_m_s = 20.0;  // 2 m per scan: a keyframe every scan
+  test::SimTunnel sim(c);
+  EgoMotionConfig ec;
+  ec.map_keyframes = 4;
+  EgoMotion ego(ec);
+  size_t most = 0;
+  for (int k = 0; k < 30; ++k) {
+    auto s = sim.scan(k);
+    ego.update(std::move(s.scan), s.odometry);
+    EXPECT_LE(ego.local_map().keyframes(), 4u);
+    if (k == 10) most = ego.local_map().voxels();
+  }
+  EXPECT_LT(ego.local_map().voxels(), most * 2);  // slides, does not grow
+}
+
+}  // namespace
+}  // namespace tg::ego
+
+namespace tg::pipeline {
+namespace {
+
+// The pipeline works on the dense map: N frames of every head, deskewed into the current frame.
+TEST(PipelineDenseMap, AccumulatesNFramesAndPublishesTheEgoMotion) {
+  test::SimTunnel sim({});
+  // The demo's configuration (envelope, ROI boxes of the car body and the arm), head F1 only.
+  PipelineConfig pc = host::load_host_config(test::source("deploy/config/demo/host.yaml")).pipeline;
+  pc.head_end = {{"F1", 1}};
+  Pipeline pipe(pc);
+  CycleOutput out;
+  for (int k = 0; k < 14; ++k) {
+    auto s = sim.scan(k);
+    ingest::AssembledFrame f;
+    f.head_id = "F1";
+    f.frame_id = k;
+    f.vehicle_from_lidar = test::demo_head_f1();
+    f.start_ns = s.scan.time_ns - 100'000'000;
+    f.duration_ns = 100'000'000;
+    const Eigen::Isometry3d lidar_from_vehicle = f.vehicle_from_lidar.inverse();
+    for (size_t i = 0; i < s.scan.points_m.size(); ++i) {
+      f.points.push_back({(lidar_from_vehicle * s.scan.points_m[i]).cast<float>(),
+                          static_cast<int32_t>(s.scan.dt_ns[i] + 100'000'000), 40, 0});
+    }
+    CycleInput in;
+    in.frames = {&f, &f};  // the same frame twice (a paired head seen again): counted once
+    in.time_ns = s.scan.time_ns;
+    in.motion = s.odometry;
+    out = pipe.process(in);
+    EXPECT_TRUE(out.ego.status == ego::Status::kOk || k == 0) << ego::to_string(out.ego.status);
+    EXPECT_EQ(out.map_frames, std::min(k + 1, 10));
+  }
+  // Every point of the 10 frames that passed the ROI filter (the car body and arm boxes drop a few).
+  EXPECT_GT(pipe.dense_map().size(), 10u * 20'000u);
+  EXPECT_LE(pipe.dense_map().size(), 10u * 24'000u);
+  EXPECT_GT(out.ego.inlier_fraction, 0.5);
+  EXPECT_LT(out.ego.score_m, 0.05);
+  EXPECT_TRUE(out.ego.degenerate_axes & 8u);  // along-track, in this smooth tube
+}
+
+}  // namespace
+}  // namespace tg::pipeline
