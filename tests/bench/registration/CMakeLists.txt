@@ -15,7 +15,7 @@ target_link_libraries(tg_bench_pcl_ndt PUBLIC Eigen3::Eigen PRIVATE ${PCL_LIBRAR
 
 add_executable(tg-bench-registration bench_registration.cpp)
 target_compile_definitions(tg-bench-registration PRIVATE TG_SHARED_DATA="${TG_SHARED_DATA}")
-target_link_libraries(tg-bench-registration PRIVATE tg_bench_pcl_ndt tg_ego_sim tg_host_core tg_cloud_io
+target_link_libraries(tg-bench-registration PRIVATE tg_bench_pcl_ndt tg_ego_sim tg_host_core tg_cloud_io tg_ouster tg_pcap
   nlohmann_json::nlohmann_json CLI11::CLI11 tg_build_flags)
 
 add_test(NAME tg_bench_registration_smoke COMMAND tg-bench-registration --smoke --out "${CMAKE_BINARY_DIR}/bench/registration-smoke")

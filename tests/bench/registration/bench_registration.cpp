@@ -13,6 +13,9 @@
 #include <fstream>
 #include <iostream>
 
+#include "firmware/lidar/ouster/frame_assembler.hpp"
+#include "firmware/lidar/ouster/metadata.hpp"
+#include "firmware/lidar/pcap/pcap_reader.hpp"
 #include "host/densify/dense_window.hpp"
 #include "host/ego_motion/downsample.hpp"
 #include "host/ego_motion/ego_motion.hpp"
@@ -250,6 +253,32 @@ json run_sim(const SimCase& c, int frames, const fs::path& out, json& manifest) 
           {"wall_sigma_dense_m", median(thickness_dense)}};
 }
 
+// The 3-frame Ouster OS-1-128 capture, decoded by the project's own decoder (firmware/lidar/ouster).
+std::vector<std::vector<Eigen::Vector3d>> ouster_frames(const fs::path& pcap, const fs::path& json) {
+  lidar::ouster::FrameAssembler assembler(lidar::ouster::load_metadata(json.string()));
+  std::vector<lidar::ouster::SensorFrame> frames;
+  auto reader = pcap::PcapReader::open(pcap.string());
+  while (auto d = reader.next()) {
+    if (d->dst_port == 7502) assembler.add(d->payload, frames);
+  }
+  assembler.flush(frames);
+  std::vector<std::vector<Eigen::Vector3d>> out;
+  for (const auto& f : frames) {
+    std::vector<Eigen::Vector3d> pts;
+    for (const auto& p : f.frame.points) {
+      const Eigen::Vector3d v(p.x_m, p.y_m, p.z_m);
+      if (v.allFinite() && v.norm() > 1.0 && v.norm() < 100.0) pts.push_back(v);
+    }
+    out.push_back(std::move(pts));
+  }
+  return out;
+}
+
+std::vector<double> pair_levels() {
+  // A last, finer level for pairs registered from identity with full clouds on both sides.
+  return {2.0, 1.0, 0.5, 0.25};
+}
+
 std::vector<Eigen::Vector3d> range_filtered(const cloud_io::Cloud& c, double min_m, double max_m) {
   std::vector<Eigen::Vector3d> out;
   for (const auto& p : c.xyz_m) {
@@ -290,12 +319,33 @@ int main(int argc, char** argv) {
       const auto target = cloud_io::read_pcd((hdl / "251370668.pcd").string());
       const auto source = cloud_io::read_pcd((hdl / "251371071.pcd").string());
       auto r = run_pairs("hdl32_pair", {range_filtered(target, 1.0, 100), range_filtered(source, 1.0, 100)}, {{0, 1}},
-                         {2.0, 1.0, 0.5}, repeats, out, manifest);
+                         pair_levels(), repeats, out, manifest);
       r["truth"] = {{"fast_gicp", to_json(cloud_io::read_matrix4((hdl / "relative.txt").string()))},
                     {"small_gicp", to_json(cloud_io::read_matrix4((hdl / "relative_small_gicp.txt").string()))}};
       results["datasets"].push_back(r);
     } else {
       results["missing"].push_back((hdl / "251370668.pcd").string());
+    }
+    const fs::path ouster = real / "ouster_sdk_pcaps";
+    const fs::path os_pcap = ouster / "OS-1-128_v2.3.0_1024x10_lb_n3.pcap";
+    if (fs::exists(os_pcap)) {
+      std::fprintf(stderr, "Ouster OS-1-128 3 frames\n");
+      const auto clouds = ouster_frames(os_pcap, ouster / "OS-1-128_v2.3.0_1024x10.json");
+      const auto poses = cloud_io::read_kitti_poses((ouster / "OS-1-128_v2.3.0_1024x10_lb_n3_poses_kitti.txt").string());
+      if (clouds.size() == 3 && poses.size() == 3) {
+        auto r = run_pairs("ouster_os1_3", clouds, {{0, 1}, {1, 2}, {0, 2}}, pair_levels(), repeats, out, manifest);
+        json truth = json::array();
+        for (auto [i, j] : std::vector<std::pair<int, int>>{{0, 1}, {1, 2}, {0, 2}}) {
+          truth.push_back(to_json(poses[static_cast<size_t>(i)].inverse() * poses[static_cast<size_t>(j)]));
+        }
+        r["truth_pairs"] = truth;
+        results["datasets"].push_back(r);
+      } else {
+        results["missing"].push_back(os_pcap.string() + " (decoded " + std::to_string(clouds.size()) + " frames, " +
+                                     std::to_string(poses.size()) + " poses; expected 3 and 3)");
+      }
+    } else {
+      results["missing"].push_back(os_pcap.string());
     }
     const fs::path kitti = real / "kitti_raw_5frames";
     if (fs::exists(kitti / "0000000000.bin")) {

@@ -58,6 +58,16 @@ def main():
                 e2 = err(Ts[0], mat(d["truth"]["small_gicp"]))
                 acc = f"vs fast_gicp {e1[0]*100:.2f} cm {e1[1]:.3f} deg; vs small_gicp {e2[0]*100:.2f} cm {e2[1]:.3f} deg"
                 summary[name][key] = {"ms": ms, "err": max(e1[0], e2[0]), "err_rot": max(e1[1], e2[1])}
+            elif name == "ouster_os1_3":
+                truth = [mat(t) for t in d["truth_pairs"]]
+                if len(Ts) == len(truth):
+                    es = [err(T, t) for T, t in zip(Ts, truth)]
+                    acc = "vs poses file: " + "; ".join(f"{p} {e[0]*100:.2f} cm {e[1]:.3f} deg" for p, e in zip(("0->1", "1->2", "0->2"), es))
+                    summary[name][key] = {"ms": ms, "err": max(e[0] for e in es)}
+                else:
+                    es = [err(T, t) for T, t in zip(Ts, truth[:2])]
+                    acc = "vs poses file (sequence): " + "; ".join(f"{p} {e[0]*100:.2f} cm {e[1]:.3f} deg" for p, e in zip(("0->1", "1->2"), es))
+                    summary[name][key] = {"ms": ms}
             elif name == "kitti_raw_5":
                 if len(Ts) >= 5:
                     chain = Ts[0] @ Ts[1] @ Ts[2] @ Ts[3]
