@@ -2,7 +2,8 @@
 add_subdirectory(time)
 add_subdirectory(lidar)
 add_subdirectory(tools)
-add_library(tg_sim STATIC sim/tunnel_world.cpp sim/scan_pattern.cpp sim/sim_lidar.cpp sim/scenario.cpp)
+add_library(tg_sim STATIC sim/tunnel_world.cpp sim/primitives.cpp sim/obstacle_builders.cpp sim/obstacle_generator.cpp
+  sim/motion.cpp sim/odometry_model.cpp sim/scan_pattern.cpp sim/sim_lidar.cpp sim/sim_camera.cpp sim/scenario.cpp)
 target_include_directories(tg_sim PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(tg_sim PUBLIC Eigen3::Eigen tg_common PRIVATE tg_build_flags)
 

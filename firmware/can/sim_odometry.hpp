@@ -1,24 +1,31 @@
-// The "sim" odometry driver: the simulated train's exact along-track motion, as CAN would report it.
+// The "sim" odometry driver: the simulated train's along-track motion as a CAN wheel tachometer
+// reports it, with the scenario's odometry errors (scale error, slip, pulse quantisation;
+// firmware/sim/odometry_model.hpp), stamped with the simulated (time-scaled) PTP time.
 #pragma once
 
 #include "firmware/can/odometry_source.hpp"
 #include "firmware/sim/motion.hpp"
+#include "firmware/sim/odometry_model.hpp"
 
 namespace tg::can {
 
 class SimOdometry final : public OdometrySource {
  public:
-  explicit SimOdometry(const sim::ConstantSpeedMotion& motion) : motion_(motion) {}
+  explicit SimOdometry(const sim::ConstantSpeedMotion& motion, const sim::OdometryErrors& errors = {})
+      : motion_(motion), model_(motion, errors) {}
+  // now_ns: the wall-clock PTP time; the sample carries the simulated time it stands for.
   std::optional<tg::odometry> sample(int64_t now_ns) override {
+    const int64_t t = motion_.sim_time_ns(now_ns);
+    const sim::OdometryReading r = model_.at(t);
     tg::odometry m{};
-    m.timestamp_ns = now_ns;
+    m.timestamp_ns = t;
     m.source = "sim";
-    m.chainage_m = motion_.chainage_at(now_ns);
-    m.speed_m_s = motion_.speed_m_s;
-    m.direction = motion_.speed_m_s < 0.01 ? tg::odometry::DIRECTION_STANDSTILL
-                  : motion_.direction > 0  ? tg::odometry::DIRECTION_FORWARD
-                                           : tg::odometry::DIRECTION_REVERSE;
-    m.pulse_count = 0;
+    m.chainage_m = r.chainage_m;
+    m.speed_m_s = r.speed_m_s;
+    m.direction = r.direction == 0  ? tg::odometry::DIRECTION_STANDSTILL
+                  : r.direction > 0 ? tg::odometry::DIRECTION_FORWARD
+                                    : tg::odometry::DIRECTION_REVERSE;
+    m.pulse_count = r.pulse_count;
     m.valid = true;
     return m;
   }
@@ -26,6 +33,7 @@ class SimOdometry final : public OdometrySource {
 
  private:
   sim::ConstantSpeedMotion motion_;
+  sim::OdometryModel model_;
 };
 
 }  // namespace tg::can

@@ -34,16 +34,7 @@ HeadConfig parse_head_config(config::Node& root) {
   c.lidar.driver = lidar.choice("driver", {"sim", "ouster", "livox", "pcap"});
   auto mount = lidar.map("mount");
   c.lidar.vehicle_from_lidar = parse_mount(mount);
-  if (auto sim = lidar.optional_map("sim")) {
-    c.lidar.sim.points_per_s = sim->number("points_per_s", {1000, 2'000'000, "points/s"}, c.lidar.sim.points_per_s);
-    c.lidar.sim.frame_rate_hz = sim->number("frame_rate_hz", {1, 50, "Hz"}, c.lidar.sim.frame_rate_hz);
-    c.lidar.sim.fov_horizontal_deg = sim->number("fov_horizontal_deg", {1, 360, "deg"}, c.lidar.sim.fov_horizontal_deg);
-    c.lidar.sim.fov_vertical_deg = sim->number("fov_vertical_deg", {1, 180, "deg"}, c.lidar.sim.fov_vertical_deg);
-    c.lidar.sim.range_sigma_m = sim->number("range_sigma_m", {0, 1, "m"}, c.lidar.sim.range_sigma_m);
-    c.lidar.sim.max_range_m = sim->number("max_range_m", {1, 500, "m"}, c.lidar.sim.max_range_m);
-    c.lidar.sim.seed = static_cast<uint64_t>(sim->integer("seed", {0, 1e15}, 1));
-    sim->finish();
-  }
+  if (auto sim = lidar.optional_map("sim")) c.lidar.sim = sim::parse_sim_lidar_config(*sim);
   parse_lidar_driver(lidar, c.lidar.driver, c.lidar.drivers);
   lidar.finish();
 

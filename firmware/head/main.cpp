@@ -54,11 +54,13 @@ int run_head(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(cfg.log_level));
   std::unique_ptr<sim::TunnelWorld> world;
   sim::ConstantSpeedMotion motion;
+  sim::OdometryErrors odometry_errors;
   if (!cfg.scenario_path.empty()) {
     sim::Scenario scenario = sim::load_scenario(cfg.scenario_path);
     motion = scenario.motion;
     motion.epoch_ns = epoch_ns != 0 ? epoch_ns : clock::now_ns();
-    world = std::make_unique<sim::TunnelWorld>(scenario.section, scenario.obstacles);
+    world = std::make_unique<sim::TunnelWorld>(scenario.world_config());
+    odometry_errors = scenario.odometry;
     spdlog::info("scenario '{}': {} obstacles, {:.1f} km/h from chainage {:.1f} m", scenario.name,
                  scenario.obstacles.size(), motion.speed_m_s * 3.6, motion.start_chainage_m);
   }
@@ -69,7 +71,7 @@ int run_head(int argc, char** argv) {
 
   Bus bus(cfg.lcm_url);
   const int64_t boot_ns = clock::now_ns();
-  const head::SimContext sim_context{world.get(), motion};
+  const head::SimContext sim_context{world.get(), motion, odometry_errors};
   std::unique_ptr<lidar::LidarSource> lidar_source = head::make_lidar_source(cfg, sim_context);
   std::unique_ptr<can::OdometrySource> odometry = head::make_odometry_source(cfg, sim_context);
 

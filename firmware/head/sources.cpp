@@ -74,7 +74,7 @@ std::unique_ptr<lidar::LidarSource> make_lidar_source(const HeadConfig& c, const
 
 std::unique_ptr<can::OdometrySource> make_odometry_source(const HeadConfig& c, const SimContext& sim) {
   if (c.odometry.driver == "none") return nullptr;
-  if (c.odometry.driver == "sim") return std::make_unique<can::SimOdometry>(sim.motion);
+  if (c.odometry.driver == "sim") return std::make_unique<can::SimOdometry>(sim.motion, sim.odometry_errors);
   throw std::logic_error("unknown odometry driver '" + c.odometry.driver + "' passed validation");
 }
 

@@ -7,6 +7,7 @@
 #include "firmware/head/head_config.hpp"
 #include "firmware/lidar/lidar_source.hpp"
 #include "firmware/sim/motion.hpp"
+#include "firmware/sim/odometry_model.hpp"
 #include "firmware/sim/tunnel_world.hpp"
 
 namespace tg::head {
@@ -15,6 +16,7 @@ namespace tg::head {
 struct SimContext {
   const sim::TunnelWorld* world = nullptr;  // null when no driver is "sim"
   sim::ConstantSpeedMotion motion;
+  sim::OdometryErrors odometry_errors;      // how the simulated wheel tachometer errs
 };
 
 std::unique_ptr<lidar::LidarSource> make_lidar_source(const HeadConfig& config, const SimContext& sim);

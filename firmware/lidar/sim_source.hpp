@@ -1,5 +1,6 @@
 // The "sim" LiDAR driver: frames of the simulated tunnel, delivered in real time (a frame becomes
-// available when its 100 ms have passed on the PTP clock), as a real sensor would.
+// available when its 100 ms have passed on the PTP clock, scaled by the motion's time_scale), as a
+// real sensor would.
 #pragma once
 
 #include <memory>
@@ -21,6 +22,7 @@ class SimSource final : public LidarSource {
 
  private:
   sim::SimLidar lidar_;
+  sim::ConstantSpeedMotion motion_;  // for its clock: frames are due on the time-scaled clock
   int64_t next_ = 0;
   SourceCounters counters_;
 };
