@@ -33,9 +33,31 @@ struct PcapDriverConfig {
   std::string clock = "auto";
 };
 
+struct LivoxDriverConfig {
+  std::string broadcast_code;           // "" connects the first device that broadcasts
+  std::string device_ip;                // "" waits for the device's broadcast
+  std::string host_ip = "127.0.0.1";    // where the device sends its data
+  std::string bind_address = "0.0.0.0";
+  int broadcast_port = 55000, device_command_port = 65000;
+  int command_port = 56000, data_port = 56001, imu_port = 56002;
+  std::string return_mode = "first";    // first, strongest, dual
+  int imu_rate_hz = 200;                // 0 or 200
+  std::string timestamp = "auto";       // auto, none, ptp, pps_gps, pps: the sync the device must report
+  std::string drop_noise = "high";      // high, moderate, none: noise tags at or above this confidence are dropped
+  int frame_period_ms = 100;
+  double firing_rate_hz = 240'000;
+  int heartbeat_ms = 1000;
+  int lost_after_ms = 2000;
+  int receive_buffer_bytes = 8 << 20;
+  bool check_extrinsic = false;         // compare the device's extrinsic with extrinsic_rpy_deg / extrinsic_xyz_mm
+  double extrinsic_rpy_deg[3] = {0, 0, 0};
+  double extrinsic_xyz_mm[3] = {0, 0, 0};
+};
+
 struct LidarDriverConfigs {
   OusterDriverConfig ouster;
   PcapDriverConfig pcap;
+  LivoxDriverConfig livox;
 };
 
 // Reads the section of the chosen driver (lidar.<driver>); other drivers' sections are rejected as

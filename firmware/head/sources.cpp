@@ -5,6 +5,7 @@
 #include "common/config.hpp"
 
 #include "firmware/can/sim_odometry.hpp"
+#include "firmware/lidar/livox/livox_source.hpp"
 #include "firmware/lidar/ouster/ouster_decoder.hpp"
 #include "firmware/lidar/pcap/pcap_replay_source.hpp"
 #include "firmware/lidar/sim_source.hpp"
@@ -27,6 +28,21 @@ lidar::ouster::Metadata ouster_metadata(const std::string& key, const std::strin
   } catch (const lidar::ouster::MetadataError& e) {
     throw config::Error(key, path, std::string("readable Ouster sensor metadata: ") + e.what());
   }
+}
+
+lidar::livox::LivoxDecoderConfig livox_decoder_config(const LivoxDriverConfig& l) {
+  lidar::livox::LivoxDecoderConfig d;
+  d.data_port = static_cast<uint16_t>(l.data_port);
+  d.imu_port = static_cast<uint16_t>(l.imu_port);
+  d.frame_period_ns = static_cast<int64_t>(l.frame_period_ms) * 1'000'000;
+  d.firing_rate_hz = l.firing_rate_hz;
+  d.drop_noise_at_or_above = l.drop_noise == "high" ? 1 : l.drop_noise == "moderate" ? 2 : 0;
+  using TS = lidar::livox::TimestampType;
+  if (l.timestamp == "none") d.expected_timestamp = TS::kNone;
+  if (l.timestamp == "ptp") d.expected_timestamp = TS::kPtp;
+  if (l.timestamp == "pps_gps") d.expected_timestamp = TS::kPpsGps;
+  if (l.timestamp == "pps") d.expected_timestamp = TS::kPps;
+  return d;
 }
 
 }  // namespace
@@ -61,13 +77,43 @@ std::unique_ptr<lidar::LidarSource> make_lidar_source(const HeadConfig& c, const
         return std::make_unique<lidar::ouster::OusterDecoder>(meta, clock, static_cast<uint16_t>(port));
       };
     } else {
-      throw config::Error("lidar.pcap.decoder", p.decoder, "a decoder built into this tg-head (ouster)");
+      auto d = livox_decoder_config(c.lidar.drivers.livox);
+      if (p.udp_port != 0) d.data_port = static_cast<uint16_t>(p.udp_port);
+      make = [d] { return std::make_unique<lidar::livox::LivoxDecoder>(d); };
     }
     try {
       return std::make_unique<lidar::PcapReplaySource>(p.decoder, make, r);
     } catch (const pcap::PcapError& e) {
       throw config::Error("lidar.pcap.file", p.file, std::string("a readable pcap capture: ") + e.what());
     }
+  }
+  if (c.lidar.driver == "livox") {
+    const auto& l = c.lidar.drivers.livox;
+    lidar::livox::LivoxSourceConfig s;
+    s.broadcast_code = l.broadcast_code;
+    s.device_ip = l.device_ip;
+    s.host_ip = l.host_ip;
+    s.bind_address = l.bind_address;
+    s.broadcast_port = static_cast<uint16_t>(l.broadcast_port);
+    s.device_cmd_port = static_cast<uint16_t>(l.device_command_port);
+    s.cmd_port = static_cast<uint16_t>(l.command_port);
+    s.data_port = static_cast<uint16_t>(l.data_port);
+    s.imu_port = static_cast<uint16_t>(l.imu_port);
+    s.return_mode = l.return_mode == "dual"        ? lidar::livox::ReturnMode::kDual
+                    : l.return_mode == "strongest" ? lidar::livox::ReturnMode::kStrongest
+                                                   : lidar::livox::ReturnMode::kFirst;
+    s.imu_rate_hz = l.imu_rate_hz;
+    s.heartbeat_ms = l.heartbeat_ms;
+    s.lost_after_ms = l.lost_after_ms;
+    s.receive_buffer_bytes = l.receive_buffer_bytes;
+    if (l.check_extrinsic) {
+      s.expected_extrinsic = lidar::livox::Extrinsic{
+          static_cast<float>(l.extrinsic_rpy_deg[0]), static_cast<float>(l.extrinsic_rpy_deg[1]),
+          static_cast<float>(l.extrinsic_rpy_deg[2]), static_cast<int32_t>(l.extrinsic_xyz_mm[0]),
+          static_cast<int32_t>(l.extrinsic_xyz_mm[1]), static_cast<int32_t>(l.extrinsic_xyz_mm[2])};
+    }
+    s.decoder = livox_decoder_config(l);
+    return std::make_unique<lidar::livox::LivoxSource>(s);
   }
   throw std::logic_error("unknown LiDAR driver '" + c.lidar.driver + "' passed validation");
 }

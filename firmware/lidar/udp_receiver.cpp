@@ -10,6 +10,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "common/clock.hpp"
+
 namespace tg::lidar {
 
 UdpReceiver::UdpReceiver(const UdpReceiverConfig& config, const std::vector<uint16_t>& ports) : buffer_(65536) {
@@ -24,6 +26,7 @@ UdpReceiver::UdpReceiver(const UdpReceiverConfig& config, const std::vector<uint
     fds_.push_back(fd);
     const int one = 1;
     setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+    setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one);
     // SO_RCVBUFFORCE (root) passes net.core.rmem_max; otherwise the kernel caps SO_RCVBUF there.
     if (setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &config.receive_buffer_bytes, sizeof(int)) != 0) {
       setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &config.receive_buffer_bytes, sizeof(int));
@@ -74,11 +77,27 @@ int UdpReceiver::poll(int timeout_ms, const Handler& handler) {
     // Drain what is queued, bounded so that one busy port cannot starve the others.
     for (int n = 0; n < 256; ++n) {
       sockaddr_in from{};
-      socklen_t len = sizeof from;
-      const ssize_t got = ::recvfrom(fds_[i], buffer_.data(), buffer_.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
+      iovec iov{buffer_.data(), buffer_.size()};
+      alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec))];
+      msghdr msg{};
+      msg.msg_name = &from;
+      msg.msg_namelen = sizeof from;
+      msg.msg_iov = &iov;
+      msg.msg_iovlen = 1;
+      msg.msg_control = control;
+      msg.msg_controllen = sizeof control;
+      const ssize_t got = ::recvmsg(fds_[i], &msg, 0);
       if (got < 0) break;
+      int64_t arrival = clock::now_ns();
+      for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+        if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SCM_TIMESTAMPNS) {
+          timespec ts;
+          std::memcpy(&ts, CMSG_DATA(c), sizeof ts);
+          arrival = static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+        }
+      }
       handler(ports_[i], std::span<const uint8_t>(buffer_.data(), static_cast<size_t>(got)), ntohl(from.sin_addr.s_addr),
-              ntohs(from.sin_port));
+              ntohs(from.sin_port), arrival);
       ++handled;
     }
   }

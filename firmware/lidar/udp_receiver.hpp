@@ -24,7 +24,10 @@ class UdpReceiver {
   UdpReceiver(const UdpReceiver&) = delete;
   UdpReceiver& operator=(const UdpReceiver&) = delete;
 
-  using Handler = std::function<void(uint16_t port, std::span<const uint8_t> payload, uint32_t src_ipv4, uint16_t src_port)>;
+  // arrival_ns: the kernel's receive time stamp (CLOCK_REALTIME, i.e. PTP time), so that a busy
+  // process does not add its own latency to the device clock mapping.
+  using Handler = std::function<void(uint16_t port, std::span<const uint8_t> payload, uint32_t src_ipv4, uint16_t src_port,
+                                     int64_t arrival_ns)>;
   // Waits up to timeout_ms for datagrams and hands each to handler; returns how many were handled.
   int poll(int timeout_ms, const Handler& handler);
   // The socket of a port, for sending (Livox control replies leave from the data socket's peer).

@@ -15,8 +15,8 @@ std::optional<LidarFrame> UdpSource::next_frame(int timeout_ms) {
     const int64_t now = clock::monotonic_ns();
     if (now >= end) break;
     const int wait_ms = static_cast<int>(std::min<int64_t>((end - now) / clock::kNsPerMs + 1, 50));
-    const int got = receiver_.poll(wait_ms, [&](uint16_t port, std::span<const uint8_t> payload, uint32_t, uint16_t) {
-      decoder_->add(port, payload, clock::now_ns(), ready_);
+    const int got = receiver_.poll(wait_ms, [&](uint16_t port, std::span<const uint8_t> payload, uint32_t, uint16_t, int64_t arrival_ns) {
+      decoder_->add(port, payload, arrival_ns, ready_);
     });
     if (got > 0) {
       last_packet_monotonic_ns_ = clock::monotonic_ns();

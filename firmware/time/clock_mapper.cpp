@@ -34,7 +34,8 @@ int64_t ClockMapper::map(int64_t device_ns, int64_t arrival_ptp_ns) {
   if (!anchored_) {
     anchor(diff);
   } else if (std::llabs(diff - offset_ns_) > config_.step_threshold_ns) {
-    if (++outliers_ >= config_.step_confirm_samples) {
+    if (outliers_++ == 0) first_outlier_arrival_ns_ = arrival_ptp_ns;
+    if (outliers_ >= config_.step_confirm_samples && arrival_ptp_ns - first_outlier_arrival_ns_ >= config_.step_confirm_ns) {
       ++steps_;
       anchor(diff);
     }

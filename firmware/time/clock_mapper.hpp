@@ -21,6 +21,8 @@ struct ClockMapperConfig {
   int64_t tai_minus_utc_ns = 37'000'000'000;   // kPtp: PTP (TAI) - system (UTC), 37 s since 2017
   int64_t step_threshold_ns = 20'000'000;      // a difference this far from the estimate is a step
   int step_confirm_samples = 3;                // ... when seen on this many consecutive samples
+  int64_t step_confirm_ns = 300'000'000;       // ... spanning this long: a burst of delayed packets (a
+                                               // loaded host) ends sooner; a real step persists
   int window_samples = 200;                    // kFree: minimum over two windows of this many samples
 };
 
@@ -48,6 +50,7 @@ class ClockMapper {
   int64_t window_min_[2] = {0, 0};
   int window_count_ = 0;
   int outliers_ = 0;
+  int64_t first_outlier_arrival_ns_ = 0;
   int64_t steps_ = 0;
   int64_t last_residual_ns_ = 0;
 };

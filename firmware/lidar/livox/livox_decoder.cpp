@@ -31,8 +31,17 @@ void LivoxDecoder::problem(int64_t SourceCounters::*field, std::string text, int
   counters_.last_problem = std::move(text);
 }
 
+void LivoxDecoder::restart_clock() {
+  // The device's own clock jumped: learn its offset afresh rather than wait for the mapper to confirm.
+  free_clock_ = timing::ClockMapper(clock(timing::DeviceClock::kFree, config_.tai_minus_utc_ns));
+  cut_offset_ns_.reset();
+  missing_.clear();
+}
+
 void LivoxDecoder::reset_stream() {
   have_last_ = false;
+  cut_offset_ns_.reset();
+  missing_.clear();
   stream_type_.reset();
   free_clock_ = timing::ClockMapper(clock(timing::DeviceClock::kFree, config_.tai_minus_utc_ns));
 }
@@ -86,6 +95,7 @@ void LivoxDecoder::add(uint16_t port, std::span<const uint8_t> payload, int64_t 
     // Sync source changed (PTP lost, PPS appeared): the time base jumps; not loss.
     problem(&SourceCounters::clock_steps, "time stamp type changed to " + std::to_string(static_cast<int>(type)));
     have_last_ = false;
+    cut_offset_ns_.reset();
   }
   stream_type_ = type;
 
@@ -97,25 +107,41 @@ void LivoxDecoder::add(uint16_t port, std::span<const uint8_t> payload, int64_t 
     if (device_ns < last_device_ns_) {
       if (last_device_ns_ - device_ns > 10 * config_.frame_period_ns) {
         problem(&SourceCounters::clock_steps, "device clock went back " + std::to_string((last_device_ns_ - device_ns) / 1'000'000) + " ms");
+        restart_clock();
       } else {
         problem(&SourceCounters::reordered, "point packet out of order");
+        // It may be one that a gap had counted as lost.
+        const auto it = std::find_if(missing_.begin(), missing_.end(),
+                                     [&](int64_t m) { return std::llabs(m - device_ns) < packet_span / 2 + 1; });
+        if (it != missing_.end()) {
+          missing_.erase(it);
+          --counters_.lost;
+        }
       }
     } else if (packet_span > 0 && gap > packet_span / 2) {
       if (gap > 10 * config_.frame_period_ns) {
         problem(&SourceCounters::clock_steps, "device clock jumped " + std::to_string(gap / 1'000'000) + " ms");
+        restart_clock();
       } else {
         const int64_t missing = (gap + packet_span / 2) / packet_span;
         problem(&SourceCounters::lost, std::to_string(missing) + " point packet(s) missing", missing);
+        for (int64_t m = 0; m < missing && m < 64; ++m) missing_.push_back(last_end_device_ns_ + m * packet_span);
+        while (missing_.size() > 256) missing_.pop_front();
       }
     }
   }
-  if (!have_last_ || device_ns >= last_device_ns_) {
+  if (!have_last_ || device_ns >= last_device_ns_ || !cut_offset_ns_) {
     last_device_ns_ = device_ns;
     last_end_device_ns_ = device_ns + packet_span;
   }
   have_last_ = true;
 
   const int64_t packet_ptp = to_ptp(type, device_ns, arrival);
+  const int64_t steps = free_clock_.steps() + ptp_clock_.steps() + counters_.clock_steps;
+  if (!cut_offset_ns_ || steps != steps_at_cut_) {
+    cut_offset_ns_ = packet_ptp - device_ns;
+    steps_at_cut_ = steps;
+  }
   bool late = false;
   for (const RawPoint& p : points_) {
     if (p.x_m == 0 && p.y_m == 0 && p.z_m == 0) {
@@ -130,7 +156,7 @@ void LivoxDecoder::add(uint16_t port, std::span<const uint8_t> payload, int64_t 
       }
     }
     const int64_t t = packet_ptp + p.group * interval_ns_;
-    const int64_t k = floor_div(t, config_.frame_period_ns);
+    const int64_t k = floor_div(device_ns + *cut_offset_ns_ + p.group * interval_ns_, config_.frame_period_ns);
     if (k <= released_up_to_) {
       ++extra_.late_points;
       late = true;

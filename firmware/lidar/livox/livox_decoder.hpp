@@ -8,6 +8,7 @@
 // clock steps. IMU samples (data type 6, IMU port) are counted and kept as the latest sample.
 #pragma once
 
+#include <deque>
 #include <optional>
 #include <string>
 
@@ -52,6 +53,7 @@ class LivoxDecoder final : public PacketDecoder {
  private:
   int64_t to_ptp(TimestampType type, int64_t device_ns, int64_t arrival_ptp_ns);
   void release(std::vector<LidarFrame>& out);
+  void restart_clock();
   void problem(int64_t SourceCounters::*field, std::string text, int64_t n = 1);
 
   LivoxDecoderConfig config_;
@@ -63,6 +65,11 @@ class LivoxDecoder final : public PacketDecoder {
   bool have_last_ = false;
   int64_t last_device_ns_ = 0;
   int64_t last_end_device_ns_ = 0;  // stamp + groups * interval of the newest packet
+  std::deque<int64_t> missing_;     // stamps of packets counted lost, so that a late arrival is uncounted
+  // Frames are cut on the device clock through the offset seen when the stream (re)started, so that
+  // the mapping's refinements (a packet with less delay) move no point into another frame.
+  std::optional<int64_t> cut_offset_ns_;
+  int64_t steps_at_cut_ = 0;
   int64_t frame_index_ = INT64_MIN;
   int64_t released_up_to_ = INT64_MIN;
   LidarFrame current_;

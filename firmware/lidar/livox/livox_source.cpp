@@ -213,12 +213,12 @@ std::optional<LidarFrame> LivoxSource::next_frame(int timeout_ms) {
     tick(now);
     if (now >= end) break;
     const int wait_ms = static_cast<int>(std::min<int64_t>((end - now) / clock::kNsPerMs + 1, 20));
-    receiver_.poll(wait_ms, [&](uint16_t port, std::span<const uint8_t> payload, uint32_t src_ip, uint16_t) {
+    receiver_.poll(wait_ms, [&](uint16_t port, std::span<const uint8_t> payload, uint32_t src_ip, uint16_t, int64_t arrival_ns) {
       if (port == receiver_.bound_port(0) || port == receiver_.bound_port(1)) {
         on_control(payload, src_ip);
       } else if (state_ == LinkState::kStreaming && src_ip == device_ip_) {
         last_heard_ns_ = clock::monotonic_ns();
-        decoder_.add(port == receiver_.bound_port(2) ? config_.data_port : config_.imu_port, payload, clock::now_ns(), ready_);
+        decoder_.add(port == receiver_.bound_port(2) ? config_.data_port : config_.imu_port, payload, arrival_ns, ready_);
       }
     });
     for (auto& f : ready_) queue_.push_back(std::move(f));
