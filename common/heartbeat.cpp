@@ -20,7 +20,8 @@ HeartbeatPublisher::HeartbeatPublisher(Bus& bus, std::string process, std::strin
 void HeartbeatPublisher::tick(int8_t state, const std::string& detail, bool force) {
   const int64_t now = clock::monotonic_ns();
   if (!force && now - last_ns_ < period_ns_) return;
-  last_ns_ = now;
+  // Keep the nominal rate even when the caller's loop wakes up late; resynchronise after a stall.
+  last_ns_ = now - last_ns_ > 2 * period_ns_ ? now : last_ns_ + period_ns_;
   msg_.timestamp_ns = clock::now_ns();
   msg_.state = state;
   msg_.detail = detail;

@@ -122,6 +122,29 @@ TEST(Tools, EveryChannelOfARunningSystemDecodesWithTheTypesJar) {
   }
 }
 
+TEST(Tools, LcmSpyRunsHeadlessWithTheTypesJar) {
+  if (!test::exists("/usr/bin/xvfb-run") || !test::exists("/usr/bin/import")) {
+    GTEST_SKIP() << "xvfb-run or import (packages xvfb, imagemagick) not installed";
+  }
+  if (!test::exists(TG_TYPES_JAR)) GTEST_SKIP() << "no types jar at " << TG_TYPES_JAR;
+  auto files = write_system("lcmspy", 1522);
+  test::ChildProcess host({test::bin("tg-host"), "--config", files.host}, files.dir + "/host");
+  test::ChildProcess f1({test::bin("tg-head"), "--config", files.head_f1, "--sim-epoch-ns", std::to_string(sim_epoch_ns())},
+                        files.dir + "/f1");
+  // The launcher must start lcm-spy on Java 17 (Debian's wrapper does not) and keep it running; the
+  // screenshot is kept for people to look at (every channel with its decoded type and rate).
+  const std::string shot = files.dir + "/lcm-spy.png";
+  int rc = 0;
+  const std::string out = run("TG_TYPES_JAR=" TG_TYPES_JAR " xvfb-run -a -s '-screen 0 1280x800x24' bash -c '" +
+                                  test::source("deploy/lcm-spy.sh") + " & spy=$!; sleep 6; kill -0 $spy || exit 3; "
+                                  "import -window root " + shot + "; kill $spy'",
+                              &rc);
+  EXPECT_EQ(rc, 0) << out;
+  EXPECT_TRUE(test::exists(shot)) << out;
+  EXPECT_EQ(out.find("Exception"), std::string::npos) << out;
+  std::printf("lcm-spy screenshot: %s\n", shot.c_str());
+}
+
 std::map<int64_t, json> obstacle_cycles(const std::string& path) {
   std::map<int64_t, json> by_time;
   for (const auto& l : lines(path)) {
