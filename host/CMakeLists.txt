@@ -16,14 +16,23 @@ add_library(tg_host_core STATIC
   densify/dense_window.cpp
   envelope/contour.cpp
   envelope/arm_envelope.cpp
+  envelope/sweep.cpp
+  cluster/spatial_filter.cpp
+  cluster/euclidean_cluster.cpp
+  features/obb.cpp
+  features/describe.cpp
+  tracking/tracker.cpp
   decision/decision.cpp
+  decision/decision_log.cpp
+  pipeline/detect.cpp
   pipeline/pipeline.cpp
   safety/failsafe_monitor.cpp
   output/messages.cpp
   output/modbus_config.cpp
   app/host_config.cpp)
 target_include_directories(tg_host_core PUBLIC "${CMAKE_SOURCE_DIR}")
-target_link_libraries(tg_host_core PUBLIC tg_common tg_proto tg_lcm_types Eigen3::Eigen PRIVATE tg_build_flags)
+target_link_libraries(tg_host_core PUBLIC tg_common tg_proto tg_lcm_types Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json tg_build_flags)
 
 add_library(tg_modbus_link STATIC output/modbus_link.cpp)
 target_link_libraries(tg_modbus_link PUBLIC tg_proto PRIVATE tg_common PkgConfig::MODBUS tg_build_flags)

@@ -5,10 +5,25 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "common/config.hpp"
 
 namespace tg::decision {
+namespace {
+
+const char* class_name(int8_t c) {
+  switch (c) {
+    case tg::obstacle::CLASS_RAISED_OBJECT: return "raised object";
+    case tg::obstacle::CLASS_CABLE: return "cable";
+    case tg::obstacle::CLASS_ANCHOR_SECTION: return "anchor section";
+    case tg::obstacle::CLASS_CATENARY_FRAME: return "catenary frame";
+    case tg::obstacle::CLASS_CROSS_SECTION_CHANGE: return "cross-section change";
+    default: return "obstacle";
+  }
+}
+
+}  // namespace
 
 DecisionConfig parse_decision_config(config::Node& n) {
   DecisionConfig c;
@@ -18,21 +33,26 @@ DecisionConfig parse_decision_config(config::Node& n) {
   c.actuator_speed_m_s = n.number("actuator_speed_m_s", {0.001, 10, "m/s"}, c.actuator_speed_m_s);
   c.reaction_s = n.number("reaction_s", {0, 10, "s"}, c.reaction_s);
   c.min_points = static_cast<int>(n.integer("min_points", {1, 10000}, c.min_points));
+  c.hysteresis_m = n.number("hysteresis_m", {0, 0.1, "m"}, c.hysteresis_m);
+  c.log_path = n.text("log_path", std::string());
   n.finish();
   return c;
 }
 
 Decision::Decision(DecisionConfig config, envelope::EnvelopeConfig envelope)
-    : config_(config), envelope_(std::move(envelope)) {}
+    : config_(std::move(config)), envelope_(std::move(envelope)) {}
 
-void Decision::add_hold(const Hold& h) {
-  // The same obstacle seen again (same actuator and direction, release point within a metre) updates
-  // its hold instead of adding one, so the list stays as long as the obstacles ahead.
+void Decision::add_hold(const HoldState& h) {
+  // The same obstacle seen again updates its hold (by track, or by an overlapping span on the same
+  // actuator when it was tracked under another id), so the list stays as long as the obstacles ahead.
   for (auto& e : holds_) {
-    if (e.actuator == h.actuator && e.direction == h.direction && std::abs(e.release_chainage_m - h.release_chainage_m) < 1.0) {
+    const bool same_track = h.track_id > 0 && e.track_id == h.track_id && e.actuator == h.actuator;
+    const bool overlapping = e.actuator == h.actuator && h.chainage_lo_m <= e.chainage_hi_m + 0.1 &&
+                             e.chainage_lo_m <= h.chainage_hi_m + 0.1;
+    if (same_track || overlapping) {
       e.target_mm = std::max(e.target_mm, h.target_mm);
-      e.release_chainage_m = h.direction > 0 ? std::max(e.release_chainage_m, h.release_chainage_m)
-                                             : std::min(e.release_chainage_m, h.release_chainage_m);
+      e.chainage_lo_m = std::min(e.chainage_lo_m, h.chainage_lo_m);
+      e.chainage_hi_m = std::max(e.chainage_hi_m, h.chainage_hi_m);
       e.not_before_ns = std::max(e.not_before_ns, h.not_before_ns);
       return;
     }
@@ -43,40 +63,70 @@ void Decision::add_hold(const Hold& h) {
 Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motion& motion, int64_t time_ns) {
   Command cmd;
   const double margin = envelope_.margin_m;
-  for (auto& o : obstacles) {
-    if (o.points < config_.min_points || o.actuator < 0) {
+  const double speed = motion.valid ? motion.speed_m_s : 0.0;
+  std::vector<Assessment> assessed(obstacles.size());
+  std::map<int32_t, int8_t> risk_now;
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    auto& o = obstacles[i];
+    auto& a = assessed[i];
+    a.inflated_clearance_m = o.clearance_m - margin;
+    a.time_to_reach_s = speed > 0.01 ? std::max(0.0, o.distance_ahead_m) / speed : std::numeric_limits<double>::infinity();
+    if (o.points < config_.min_points || o.actuator < 0 || o.actuator >= static_cast<int>(envelope_.actuators.size())) {
       o.risk_level = tg::obstacle::RISK_NONE;
       continue;
     }
-    const double inflated = o.clearance_m - margin;
-    if (inflated >= 0) {
-      o.risk_level = o.clearance_m < envelope_.monitor_band_m ? tg::obstacle::RISK_NOTICE : tg::obstacle::RISK_NONE;
-      continue;
+    const bool was_warning = o.track_id > 0 && track_risk_.count(o.track_id) && track_risk_[o.track_id] >= tg::obstacle::RISK_WARNING;
+    const double enter = was_warning ? config_.hysteresis_m : 0.0;
+    if (a.inflated_clearance_m >= enter) {
+      o.risk_level = tg::obstacle::RISK_NOTICE;
+    } else {
+      // Retract by the shortfall from the working position, in whole steps.
+      const double needed_m = std::max(0.0, -a.inflated_clearance_m);
+      const int32_t steps = static_cast<int32_t>(std::ceil(needed_m * 1000.0 / config_.step_mm - 1e-9));
+      a.needed_mm = steps * config_.step_mm;
+      a.time_to_move_s = config_.reaction_s + needed_m / config_.actuator_speed_m_s;
+      const bool in_time = a.time_to_reach_s >= a.time_to_move_s;
+      o.risk_level = in_time && a.needed_mm <= config_.max_retraction_mm ? tg::obstacle::RISK_WARNING : tg::obstacle::RISK_ALARM;
+      if (a.needed_mm > 0) {
+        add_hold({o.track_id, o.actuator, std::min(config_.max_retraction_mm, a.needed_mm), o.chainage_near_m,
+                  o.chainage_far_m, time_ns + static_cast<int64_t>(config_.min_hold_s * 1e9)});
+        a.held = true;
+      }
     }
-    // Retract by the shortfall from the working position, in whole steps.
-    const double needed_m = -inflated;
-    const int32_t target = std::min<int32_t>(
-        config_.max_retraction_mm, static_cast<int32_t>(std::ceil(needed_m * 1000.0 / config_.step_mm)) * config_.step_mm);
-    const double time_to_reach_s = motion.speed_m_s > 0.01 ? o.distance_ahead_m / motion.speed_m_s : 1e9;
-    const double time_to_move_s = config_.reaction_s + needed_m / config_.actuator_speed_m_s;
-    o.risk_level = time_to_reach_s < time_to_move_s ? tg::obstacle::RISK_ALARM : tg::obstacle::RISK_WARNING;
-    const int dir = motion.direction != 0 ? motion.direction : 1;
-    add_hold({o.actuator, target, dir > 0 ? o.chainage_far_m : o.chainage_near_m, dir,
-              time_ns + static_cast<int64_t>(config_.min_hold_s * 1e9)});
+    if (o.track_id > 0) risk_now[o.track_id] = o.risk_level;
   }
-  for (const auto& o : obstacles) cmd.risk_level = std::max(cmd.risk_level, o.risk_level);
-  // Most urgent first: risk level, then the deepest intrusion.
-  std::stable_sort(obstacles.begin(), obstacles.end(), [](const auto& a, const auto& b) {
-    if (a.risk_level != b.risk_level) return a.risk_level > b.risk_level;
-    return a.clearance_m < b.clearance_m;
-  });
-  if (!obstacles.empty() && obstacles.front().risk_level >= tg::obstacle::RISK_WARNING) cmd.urgent = 0;
+  track_risk_ = std::move(risk_now);
 
-  // Release holds whose obstacle the arm has passed (and that were held long enough).
-  if (motion.valid) {
-    std::erase_if(holds_, [&](const Hold& h) {
-      const double trailing = motion.chainage_m + (h.direction > 0 ? envelope_.arm_rear_x_m : envelope_.arm_front_x_m);
-      const bool passed = h.direction > 0 ? trailing > h.release_chainage_m : trailing < h.release_chainage_m;
+  // Most urgent first: risk level, then the deepest intrusion, then the nearest.
+  std::vector<size_t> order(obstacles.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    const auto &x = obstacles[a], &y = obstacles[b];
+    if (x.risk_level != y.risk_level) return x.risk_level > y.risk_level;
+    if (x.clearance_m != y.clearance_m) return x.clearance_m < y.clearance_m;
+    return x.distance_ahead_m < y.distance_ahead_m;
+  });
+  std::vector<features::Obstacle> sorted;
+  sorted.reserve(obstacles.size());
+  for (size_t i : order) {
+    sorted.push_back(obstacles[i]);
+    cmd.assessments.push_back(assessed[i]);
+  }
+  obstacles = std::move(sorted);
+  for (size_t i = 0; i < obstacles.size(); ++i) {
+    const auto& o = obstacles[i];
+    cmd.risk_level = std::max(cmd.risk_level, o.risk_level);
+    auto& u = cmd.urgent[o.direction < 0 ? 1 : 0];
+    if (u < 0 && o.risk_level >= tg::obstacle::RISK_NOTICE) u = static_cast<int>(i);
+  }
+  cmd.leading = motion.valid && motion.direction < 0 ? 1 : 0;
+
+  // Release holds whose obstacle lies wholly behind the arm in the direction of travel (and that were
+  // held long enough). At standstill or without odometry nothing is released.
+  if (motion.valid && motion.direction != 0) {
+    const double rear = motion.chainage_m + envelope_.arm_rear_x_m, front = motion.chainage_m + envelope_.arm_front_x_m;
+    std::erase_if(holds_, [&](const HoldState& h) {
+      const bool passed = motion.direction > 0 ? rear > h.chainage_hi_m : front < h.chainage_lo_m;
       return passed && time_ns >= h.not_before_ns;
     });
   }
@@ -84,14 +134,17 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
     auto& r = cmd.retraction_mm[static_cast<size_t>(h.actuator)];
     r = std::max(r, h.target_mm);
   }
-  if (cmd.urgent >= 0) {
-    const auto& o = obstacles[static_cast<size_t>(cmd.urgent)];
+  cmd.holds = holds_;
+
+  const int urgent = cmd.urgent_index();
+  if (urgent >= 0 && obstacles[static_cast<size_t>(urgent)].risk_level >= tg::obstacle::RISK_WARNING) {
+    const auto& o = obstacles[static_cast<size_t>(urgent)];
+    const auto& name = envelope_.actuators[static_cast<size_t>(o.actuator)].name;
     char line[256];
-    std::snprintf(line, sizeof line, "obstacle %.1f m ahead, %.0f mm %s %s envelope: retract %s to %d mm",
-                  o.distance_ahead_m, std::abs(o.clearance_m) * 1000, o.clearance_m < 0 ? "inside" : "from",
-                  envelope_.actuators[static_cast<size_t>(o.actuator)].name.c_str(),
-                  envelope_.actuators[static_cast<size_t>(o.actuator)].name.c_str(),
-                  cmd.retraction_mm[static_cast<size_t>(o.actuator)]);
+    std::snprintf(line, sizeof line, "%s %.1f m ahead, %.0f mm %s %s envelope: retract %s to %d mm%s", class_name(o.obstacle_class),
+                  o.distance_ahead_m, std::abs(o.clearance_m) * 1000, o.clearance_m < 0 ? "inside" : "from", name.c_str(),
+                  name.c_str(), cmd.retraction_mm[static_cast<size_t>(o.actuator)],
+                  o.risk_level >= tg::obstacle::RISK_ALARM ? " (ALARM: cannot retract in time)" : "");
     cmd.reason = line;
   } else if (!holds_.empty()) {
     cmd.reason = "holding retraction until the arm has passed " + std::to_string(holds_.size()) + " obstacle(s)";

@@ -1,11 +1,22 @@
-// The arm decision: from the obstacles of a cycle, the retraction of each actuator that restores
-// clearance plus the safety margin, held until the arm has passed the obstacle (track-fixed, by
-// chainage), so that the arm does not chatter; and the risk level of each obstacle and overall.
+// The arm decision: from the obstacles of a cycle, the risk level of each and overall, and the
+// retraction of each actuator that restores clearance plus the safety margin.
+//  - Risk: none (not a candidate), notice (in the monitoring band, clear of the inflated envelope),
+//    warning (it reaches into the inflated envelope and the arm can retract in time), alarm (it does
+//    and the arm cannot: time to reach at the current speed is below reaction + retraction time, or
+//    the retraction needed exceeds the actuator's travel). A tracked obstacle at warning or above
+//    drops back only once its inflated clearance exceeds the hysteresis (no flicker on noise).
+//  - Retraction: absolute, from the working position, rounded up to whole steps, so that it does not
+//    depend on where the arm happens to be while it moves. Each warning obstacle adds a hold on its
+//    actuator; a hold only grows, and is released once the arm has passed the obstacle (track-fixed,
+//    by chainage: the obstacle lies wholly behind the arm's trailing face in the direction of travel)
+//    and min_hold_s has elapsed. Holds survive a reversal: the arm must pass the obstacle again.
+//  - One decision per direction of travel: the most urgent obstacle ahead of each end.
 // Stateful, but time and motion are inputs: replaying the same inputs gives the same commands.
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -25,6 +36,8 @@ struct DecisionConfig {
   double actuator_speed_m_s = 0.10;  // how fast an actuator retracts, for the alarm test
   double reaction_s = 0.30;          // detection-to-motion latency budget
   int min_points = 3;                // fewer points than this are not an obstacle
+  double hysteresis_m = 0.005;       // leave warning only above this inflated clearance
+  std::string log_path;              // JSON lines of every decision (empty: not logged)
 };
 
 DecisionConfig parse_decision_config(config::Node& node);
@@ -36,36 +49,50 @@ struct Motion {
   int direction = 0;        // +1 end A leads, -1 end B leads, 0 standstill
 };
 
+// What the decision made of one obstacle (the inputs the log records with the command).
+struct Assessment {
+  double inflated_clearance_m = 0;  // clearance to the inflated envelope at the working position
+  int32_t needed_mm = 0;            // retraction that restores clearance + margin, whole steps
+  double time_to_reach_s = 0;       // at the current speed (infinite at standstill)
+  double time_to_move_s = 0;        // reaction + retraction time
+  bool held = false;                // this obstacle holds a retraction
+};
+
+struct HoldState {
+  int32_t track_id;
+  int actuator;
+  int32_t target_mm;
+  double chainage_lo_m, chainage_hi_m;  // the obstacle's track span
+  int64_t not_before_ns;                // min_hold_s after it was last confirmed
+};
+
 struct Command {
   std::array<int32_t, 4> retraction_mm{};
-  int8_t risk_level = 0;
-  int urgent = -1;          // 0 when the first obstacle (most urgent first) set the command, -1 none
-  std::string reason;
+  int8_t risk_level = 0;                  // overall: the highest obstacle risk
+  std::array<int, 2> urgent{-1, -1};      // per direction (0: ahead of end A, 1: of end B): obstacle index, -1 none
+  int leading = 0;                        // index into urgent of the leading end (end A at standstill)
+  std::vector<Assessment> assessments;    // per obstacle, in the (sorted) obstacle order
+  std::vector<HoldState> holds;           // after this cycle
+  std::string reason;                     // one line for the operator
+  int urgent_index() const { return urgent[static_cast<size_t>(leading)]; }
 };
 
 class Decision {
  public:
   Decision(DecisionConfig config, envelope::EnvelopeConfig envelope);
   // Sets obstacle risk levels, orders the obstacles most urgent first and returns the command for this
-  // cycle. Retractions are absolute (from the working position), computed from each obstacle's
-  // clearance to the envelope at the working position, so they do not depend on where the arm
-  // happens to be while it moves.
+  // cycle.
   Command update(std::vector<features::Obstacle>& obstacles, const Motion& motion, int64_t time_ns);
   size_t active_holds() const { return holds_.size(); }
+  const DecisionConfig& config() const { return config_; }
 
  private:
-  struct Hold {
-    int actuator;
-    int32_t target_mm;
-    double release_chainage_m;  // the arm has passed the obstacle once its trailing face is beyond this
-    int direction;
-    int64_t not_before_ns;
-  };
-  void add_hold(const Hold& h);
+  void add_hold(const HoldState& h);
 
   DecisionConfig config_;
   envelope::EnvelopeConfig envelope_;
-  std::vector<Hold> holds_;
+  std::vector<HoldState> holds_;
+  std::map<int32_t, int8_t> track_risk_;  // last risk of each tracked obstacle, for the hysteresis
 };
 
 }  // namespace tg::decision

@@ -50,6 +50,8 @@ class ArmEnvelope {
   // Along-track distance ahead of the leading face for a vehicle x; direction +1 end A leads, -1 end B.
   double distance_ahead_m(double x_m, int direction) const;
   const EnvelopeConfig& config() const { return config_; }
+  // The contours as posed now, one per actuator.
+  const std::vector<Polygon>& posed() const { return posed_; }
 
  private:
   EnvelopeConfig config_;

@@ -9,13 +9,6 @@ namespace {
 
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-double distance_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
-}
-
 // Proper or touching intersection of segments ab and cd.
 bool segments_intersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
                         const Eigen::Vector2d& d) {
@@ -32,17 +25,20 @@ bool segments_intersect(const Eigen::Vector2d& a, const Eigen::Vector2d& b, cons
 }  // namespace
 
 double signed_distance(const Polygon& poly, const Eigen::Vector2d& p) {
-  double best = std::numeric_limits<double>::infinity();
+  // Squared distances, one square root at the end: this runs for every point near the envelope.
+  double best2 = std::numeric_limits<double>::infinity();
   bool inside = false;
   const size_t n = poly.size();
   for (size_t i = 0, j = n - 1; i < n; j = i++) {
-    const auto& a = poly[i];
-    const auto& b = poly[j];
-    best = std::min(best, distance_to_segment(p, a, b));
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x()) {
-      inside = !inside;
-    }
+    const Eigen::Vector2d& a = poly[i];
+    const Eigen::Vector2d& b = poly[j];
+    const Eigen::Vector2d ab = b - a, ap = p - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0 ? std::clamp(ap.dot(ab) / len2, 0.0, 1.0) : 0.0;
+    best2 = std::min(best2, (ap - t * ab).squaredNorm());
+    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < ab.x() * (p.y() - a.y()) / ab.y() + a.x()) inside = !inside;
   }
+  const double best = std::sqrt(best2);
   return inside ? -best : best;
 }
 
@@ -67,6 +63,64 @@ std::optional<std::string> simple_polygon_problem(const Polygon& poly) {
   for (size_t i = 0; i < n; ++i) area2 += cross(poly[i], poly[(i + 1) % n]);
   if (std::abs(area2) < 1e-9) return std::string("the contour has zero area");
   return std::nullopt;
+}
+
+ContourFrame::ContourFrame(const Polygon& polygon, double offset_m) : v_(polygon), offset_m_(offset_m) {
+  const size_t n = v_.size();
+  double area2 = 0;
+  for (size_t i = 0; i < n; ++i) area2 += cross(v_[i], v_[(i + 1) % n]);
+  if (area2 < 0) std::reverse(v_.begin(), v_.end());
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d e = v_[(i + 1) % n] - v_[i];
+    length_.push_back(e.norm());
+    normal_.emplace_back(e.y() / length_.back(), -e.x() / length_.back());
+  }
+  double u = 0;
+  for (size_t i = 0; i < n; ++i) {
+    // The fan at vertex i turns from the previous edge's normal to this edge's: > 0 at a convex corner.
+    const auto& a = normal_[(i + n - 1) % n];
+    const auto& b = normal_[i];
+    fan_rad_.push_back(std::max(0.0, std::atan2(cross(a, b), a.dot(b))));
+    fan_start_u_.push_back(u);
+    u += fan_rad_.back() * offset_m_;
+    edge_start_u_.push_back(u);
+    u += length_[i];
+  }
+  perimeter_m_ = u;
+}
+
+ContourFrame::Coordinates ContourFrame::at(const Eigen::Vector2d& p) const {
+  const size_t n = v_.size();
+  double best2 = std::numeric_limits<double>::infinity(), best_t = 0;
+  size_t best_i = 0;
+  bool inside = false;
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& a = v_[i];
+    const Eigen::Vector2d& b = v_[(i + 1) % n];
+    const Eigen::Vector2d ab = b - a, ap = p - a;
+    const double t = std::clamp(ap.dot(ab) / (length_[i] * length_[i]), 0.0, 1.0);
+    const double d2 = (ap - t * ab).squaredNorm();
+    if (d2 < best2) {
+      best2 = d2;
+      best_t = t;
+      best_i = i;
+    }
+    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < ab.x() * (p.y() - a.y()) / ab.y() + a.x()) inside = !inside;
+  }
+  const double d = std::sqrt(best2);
+  Coordinates c{inside ? -d : d, 0};
+  // Outside and nearest a corner: the position within that corner's fan.
+  const bool at_start = best_t <= 0.0, at_end = best_t >= 1.0;
+  if (!inside && (at_start || at_end) && d > 1e-12) {
+    const size_t vi = at_start ? best_i : (best_i + 1) % n;
+    const Eigen::Vector2d dir = (p - v_[vi]) / d;
+    const auto& from = normal_[(vi + n - 1) % n];
+    const double angle = std::clamp(std::atan2(cross(from, dir), from.dot(dir)), 0.0, fan_rad_[vi]);
+    c.u_m = fan_start_u_[vi] + angle * offset_m_;
+  } else {
+    c.u_m = edge_start_u_[best_i] + best_t * length_[best_i];
+  }
+  return c;
 }
 
 }  // namespace tg::envelope

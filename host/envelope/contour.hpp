@@ -19,4 +19,27 @@ double signed_distance(const Polygon& polygon, const Eigen::Vector2d& p);
 // edges that cross), or nothing when it is.
 std::optional<std::string> simple_polygon_problem(const Polygon& polygon);
 
+// Where a point lies relative to a contour: its signed distance, and u, the arc length along the
+// contour's offset curve at distance offset_m of its nearest boundary point (a convex corner becomes an
+// arc of radius offset_m, so that u is continuous around the contour). A surface behind the contour
+// (the lining) and what stands out of it towards the contour share u: u is the coordinate along the
+// lining, the signed distance the one across it.
+class ContourFrame {
+ public:
+  ContourFrame(const Polygon& polygon, double offset_m);
+  struct Coordinates {
+    double signed_distance_m;
+    double u_m;  // 0 .. perimeter_m()
+  };
+  Coordinates at(const Eigen::Vector2d& p) const;
+  double perimeter_m() const { return perimeter_m_; }
+
+ private:
+  Polygon v_;                            // counter-clockwise
+  std::vector<Eigen::Vector2d> normal_;  // outward normal of edge i (v_[i] -> v_[i+1])
+  std::vector<double> length_, fan_rad_, fan_start_u_, edge_start_u_;
+  double offset_m_;
+  double perimeter_m_ = 0;
+};
+
 }  // namespace tg::envelope

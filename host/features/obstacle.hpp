@@ -5,19 +5,29 @@
 
 #include <cstdint>
 
+#include "host/features/obb.hpp"
+
 namespace tg::features {
 
 struct Obstacle {
-  int32_t track_id = 0;
+  int32_t track_id = 0;                // stable id across cycles (tracking), >= 1 once tracked
   int8_t obstacle_class = 0;           // tg::obstacle::CLASS_*
+  int8_t direction = 1;                // +1 ahead of end A, -1 ahead of end B
   int actuator = -1;                   // nearest actuator (arm_state index)
   int points = 0;
   Eigen::Vector3d centroid_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d min_m = Eigen::Vector3d::Zero();   // axis-aligned bounds in the vehicle frame
   Eigen::Vector3d max_m = Eigen::Vector3d::Zero();
+  OrientedBox box;                     // PCA oriented bounding box, vehicle frame
+  double volume_m3 = 0;                // shape-aware estimate (features/obb.hpp)
+  double height_m = 0;                 // how far it stands out of the lining (0 when it is the lining)
   double clearance_m = 0;              // signed, to the plain envelope at the working position (negative = intrusion)
   double clearance_now_m = 0;          // signed, to the plain envelope at the arm's current pose
-  double distance_ahead_m = 0;         // from the arm's leading face to the nearest point
+  double clearance_mean_m = 0;         // clearance_m over the last 3 s of its track
+  double clearance_std_m = 0;          // its standard deviation over the same time
+  double distance_ahead_m = 0;         // from the arm's leading face to the nearest point, along the path
+  double lateral_m = 0;                // centroid in the cross-section where the arm will meet it (track y)
+  double vertical_m = 0;               // ... (track z, above rail top)
   double chainage_near_m = 0;          // track span of the obstacle
   double chainage_far_m = 0;
   int8_t risk_level = 0;               // tg::obstacle::RISK_*, set by the decision

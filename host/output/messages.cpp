@@ -26,17 +26,18 @@ tg::obstacle to_message(const features::Obstacle& o, double margin_m) {
   m.clearance_mm = mm(o.clearance_m);
   m.clearance_inflated_mm = mm(o.clearance_m - margin_m);
   m.clearance_now_mm = mm(o.clearance_now_m);
-  m.clearance_mean_mm = m.clearance_mm;
-  m.clearance_std_mm = 0;
-  const Eigen::Vector3d size = o.max_m - o.min_m;
+  m.clearance_mean_mm = mm(o.clearance_mean_m);
+  m.clearance_std_mm = mm(o.clearance_std_m);
   for (int i = 0; i < 3; ++i) {
     m.centroid_mm[i] = mm(o.centroid_m[i]);
-    m.size_mm[i] = mm(size[i]);
+    m.size_mm[i] = mm(o.box.extent_m[i]);  // largest first
   }
-  std::sort(m.size_mm, m.size_mm + 3, std::greater<>());
-  m.orientation[0] = 1;
-  m.orientation[1] = m.orientation[2] = m.orientation[3] = 0;
-  m.volume_cm3 = static_cast<float>(size.prod() * 1e6);
+  const Eigen::Quaterniond q = o.box.rotation().normalized();
+  m.orientation[0] = static_cast<float>(q.w());
+  m.orientation[1] = static_cast<float>(q.x());
+  m.orientation[2] = static_cast<float>(q.y());
+  m.orientation[3] = static_cast<float>(q.z());
+  m.volume_cm3 = static_cast<float>(o.volume_m3 * 1e6);
   m.points = o.points;
   m.chainage_m = 0.5 * (o.chainage_near_m + o.chainage_far_m);
   return m;
@@ -67,7 +68,8 @@ tg::risk_decision to_risk_decision(const pipeline::CycleOutput& c, int64_t cycle
   r.risk_level = c.command.risk_level;
   r.failsafe = false;
   for (int a = 0; a < 4; ++a) r.retraction_mm[a] = c.command.retraction_mm[static_cast<size_t>(a)];
-  r.urgent_track_id = c.command.urgent >= 0 ? c.obstacles[static_cast<size_t>(c.command.urgent)].track_id : 0;
+  const int urgent = c.command.urgent_index();
+  r.urgent_track_id = urgent >= 0 ? c.obstacles[static_cast<size_t>(urgent)].track_id : 0;
   r.reason = c.command.reason;
   return r;
 }
@@ -88,19 +90,23 @@ modbus_map::HostCommand to_host_command(const pipeline::CycleOutput& c, uint16_t
   cmd.sequence = sequence;
   cmd.leading_direction = static_cast<int16_t>(c.direction);
   cmd.overall_risk = static_cast<uint16_t>(c.command.risk_level);
-  if (c.command.urgent >= 0) {
-    const auto& o = c.obstacles[static_cast<size_t>(c.command.urgent)];
-    auto& u = cmd.urgent[c.direction < 0 ? 1 : 0];
+  // One report per direction: the most urgent obstacle ahead of each end (warning or notice).
+  for (int d = 0; d < modbus_map::kDirections; ++d) {
+    const int i = c.command.urgent[static_cast<size_t>(d)];
+    if (i < 0) continue;
+    const auto& o = c.obstacles[static_cast<size_t>(i)];
+    auto& u = cmd.urgent[static_cast<size_t>(d)];
     u.valid = true;
     u.obstacle_class = static_cast<uint16_t>(o.obstacle_class);
     u.risk = static_cast<uint16_t>(o.risk_level);
     u.actuator = static_cast<int16_t>(o.actuator);
     u.distance_ahead_mm = static_cast<uint32_t>(std::clamp(mm(o.distance_ahead_m), 0, 100000));
     u.clearance_mm = mm16(o.clearance_m);
-    u.lateral_mm = mm16(o.centroid_m.y());
-    u.vertical_mm = mm16(o.centroid_m.z());
+    u.lateral_mm = mm16(o.lateral_m);
+    u.vertical_mm = mm16(o.vertical_m);
+    // Along the track, lateral, vertical: the axis-aligned extent in the vehicle frame.
     const Eigen::Vector3d size = o.max_m - o.min_m;
-    for (int i = 0; i < 3; ++i) u.size_mm[static_cast<size_t>(i)] = mmu16(size[i]);
+    for (int k = 0; k < 3; ++k) u.size_mm[static_cast<size_t>(k)] = mmu16(size[k]);
     u.track_id = static_cast<uint32_t>(std::max(0, o.track_id));
     u.chainage_mm = mm(0.5 * (o.chainage_near_m + o.chainage_far_m));
   }

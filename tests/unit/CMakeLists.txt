@@ -11,4 +11,5 @@ tg_add_test(tg_unit_host
   LIBS tg_host_core tg_arm_sim_core tg_head_core LABELS unit)
 add_subdirectory(drivers)
 add_subdirectory(ego)
+add_subdirectory(risk)
 add_subdirectory(sim)

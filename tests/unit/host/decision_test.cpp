@@ -36,7 +36,7 @@ TEST(Decision, RetractsByShortfallPlusMarginInWholeSteps) {
   EXPECT_EQ(c.retraction_mm[1], 60);
   EXPECT_EQ(c.retraction_mm[0], 0);
   EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_WARNING);
-  EXPECT_EQ(c.urgent, 0);
+  EXPECT_EQ(c.urgent_index(), 0);
   EXPECT_NE(c.reason.find("antenna_1"), std::string::npos) << c.reason;
 }
 
@@ -45,7 +45,7 @@ TEST(Decision, ClearanceAboveMarginNeedsNoAction) {
   std::vector<features::Obstacle> obs{intrusion(0.05, 12, 112)};
   const Command c = d.update(obs, {true, 100, 1.389, 1}, 0);
   EXPECT_EQ(c.retraction_mm[1], 0);
-  EXPECT_EQ(c.urgent, -1);
+  EXPECT_EQ(c.urgent_index(), 0);  // a notice is reported (Modbus obstacle block), not acted on
   EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_NOTICE);
 }
 

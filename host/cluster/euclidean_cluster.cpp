@@ -1,0 +1,132 @@
+#include "host/cluster/euclidean_cluster.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "common/config.hpp"
+
+namespace tg::cluster {
+namespace {
+
+constexpr int64_t kBias = 1 << 20;  // cell coordinates +- 1M cells (+- 25 km at 25 mm)
+
+uint64_t pack(int64_t x, int64_t y, int64_t z) {
+  return (static_cast<uint64_t>(x + kBias) << 42) | (static_cast<uint64_t>(y + kBias) << 21) | static_cast<uint64_t>(z + kBias);
+}
+
+class UnionFind {
+ public:
+  explicit UnionFind(size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0u); }
+  uint32_t find(uint32_t a) {
+    while (parent_[a] != a) {
+      parent_[a] = parent_[parent_[a]];  // path halving
+      a = parent_[a];
+    }
+    return a;
+  }
+  void join(uint32_t a, uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+  }
+
+ private:
+  std::vector<uint32_t> parent_;
+};
+
+}  // namespace
+
+ClusterConfig parse_cluster_config(config::Node& n) {
+  ClusterConfig c;
+  c.tolerance_m = n.number("tolerance_m", {0.001, 1, "m"}, c.tolerance_m);
+  c.along_tolerance_m = n.number("along_tolerance_m", {0.001, 2, "m"}, c.along_tolerance_m);
+  c.min_points = static_cast<int>(n.integer("min_points", {1, 100000}, c.min_points));
+  c.max_points = static_cast<int>(n.integer("max_points", {1, 100000000}, c.max_points));
+  if (c.max_points < c.min_points) {
+    throw config::Error(n.key_path("max_points"), std::to_string(c.max_points), "max_points >= min_points");
+  }
+  n.finish();
+  return c;
+}
+
+Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterConfig& cfg) {
+  Clusters out;
+  const size_t n = pts.size();
+  out.label.assign(n, -1);
+  if (n == 0) return out;
+  // Scale along the track so that the metric is isotropic with the cross-track tolerance.
+  const float sx = static_cast<float>(cfg.tolerance_m / cfg.along_tolerance_m);
+  const float r = static_cast<float>(cfg.tolerance_m), r2 = r * r, inv = 1.0f / r;
+  std::vector<Eigen::Vector3f> q(n);
+  std::vector<std::pair<uint64_t, uint32_t>> keyed(n);
+  for (size_t i = 0; i < n; ++i) {
+    q[i] = {pts[i].x() * sx, pts[i].y(), pts[i].z()};
+    keyed[i] = {pack(static_cast<int64_t>(std::floor(q[i].x() * inv)), static_cast<int64_t>(std::floor(q[i].y() * inv)),
+                     static_cast<int64_t>(std::floor(q[i].z() * inv))),
+                static_cast<uint32_t>(i)};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  // Occupied cells: [start, end) ranges of keyed.
+  std::vector<uint64_t> cell_key;
+  std::vector<uint32_t> cell_start;
+  for (size_t i = 0; i < n; ++i) {
+    if (i == 0 || keyed[i].first != keyed[i - 1].first) {
+      cell_key.push_back(keyed[i].first);
+      cell_start.push_back(static_cast<uint32_t>(i));
+    }
+  }
+  cell_start.push_back(static_cast<uint32_t>(n));
+
+  UnionFind uf(n);
+  auto link = [&](uint32_t a_begin, uint32_t a_end, uint32_t b_begin, uint32_t b_end, bool same) {
+    for (uint32_t a = a_begin; a < a_end; ++a) {
+      const Eigen::Vector3f& pa = q[keyed[a].second];
+      for (uint32_t b = same ? a + 1 : b_begin; b < b_end; ++b) {
+        if ((q[keyed[b].second] - pa).squaredNorm() <= r2) uf.join(keyed[a].second, keyed[b].second);
+      }
+    }
+  };
+  // Each unordered pair of neighbouring cells once: the cell itself and its 13 "later" neighbours.
+  static constexpr int kForward[13][3] = {{0, 0, 1},  {0, 1, -1}, {0, 1, 0},  {0, 1, 1},  {1, -1, -1},
+                                          {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0},  {1, 0, 1},
+                                          {1, 1, -1}, {1, 1, 0},  {1, 1, 1}};
+  const int64_t step[3] = {int64_t{1} << 42, int64_t{1} << 21, 1};
+  for (size_t c = 0; c + 1 < cell_start.size(); ++c) {
+    link(cell_start[c], cell_start[c + 1], 0, cell_start[c + 1], true);
+    for (const auto& d : kForward) {
+      const uint64_t nk = static_cast<uint64_t>(static_cast<int64_t>(cell_key[c]) + d[0] * step[0] + d[1] * step[1] + d[2] * step[2]);
+      // Neighbours in +x or the same x-row lie after this cell in key order: search from here on.
+      auto it = std::lower_bound(cell_key.begin() + static_cast<long>(c) + 1, cell_key.end(), nk);
+      if (it == cell_key.end() || *it != nk) continue;
+      const size_t o = static_cast<size_t>(it - cell_key.begin());
+      link(cell_start[c], cell_start[c + 1], cell_start[o], cell_start[o + 1], false);
+    }
+  }
+
+  // Roots -> clusters, largest first; too small or too large are dropped.
+  std::vector<uint32_t> size(n, 0);
+  for (size_t i = 0; i < n; ++i) ++size[uf.find(static_cast<uint32_t>(i))];
+  std::vector<uint32_t> roots;
+  for (size_t i = 0; i < n; ++i) {
+    if (uf.find(static_cast<uint32_t>(i)) == i && static_cast<int>(size[i]) >= cfg.min_points &&
+        static_cast<int>(size[i]) <= cfg.max_points) {
+      roots.push_back(static_cast<uint32_t>(i));
+    }
+  }
+  std::stable_sort(roots.begin(), roots.end(), [&](uint32_t a, uint32_t b) { return size[a] > size[b]; });
+  std::vector<int32_t> index_of_root(n, -1);
+  out.members.resize(roots.size());
+  for (size_t k = 0; k < roots.size(); ++k) {
+    index_of_root[roots[k]] = static_cast<int32_t>(k);
+    out.members[k].reserve(size[roots[k]]);
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const int32_t k = index_of_root[uf.find(static_cast<uint32_t>(i))];
+    out.label[i] = k;
+    if (k >= 0) out.members[static_cast<size_t>(k)].push_back(static_cast<uint32_t>(i));
+  }
+  return out;
+}
+
+}  // namespace tg::cluster

@@ -1,0 +1,63 @@
+// The spatial filter: which points of the watched zone are obstacle candidates. Two rules:
+//  - inside the inflated envelope (clearance < margin): always a candidate, whatever it is (the lining
+//    itself standing inwards at a change of cross-section is exactly such a case);
+//  - in the monitoring band (margin <= clearance < band): a candidate only when it stands proud of the
+//    lining there. The GPR runs about 10 cm from the lining, so the lining sits just beyond the band and
+//    its range noise reaches into it; comparing a point with a fixed distance would either miss what
+//    stands 60 mm out of the lining or raise alarms on noise.
+// The lining is modelled locally, per cell of (direction, actuator, s along the track, u along the
+// contour's offset curve): the median of the points' clearances in each cell, their MAD as its spread,
+// and, for each cell, a plane through the medians of its 3 x 3 neighbourhood (the lining's distance to
+// the contour changes quickly near the contour's corners), refitted without the cells that stand out of
+// it, so that an object filling a cell (a bracket) or a row of cells (a cable) does not become lining.
+// A point is proud when it is nearer the envelope than the lining by max(k sigma, min_proud_m).
+// Pure.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "host/envelope/sweep.hpp"
+
+namespace tg::config {
+class Node;
+}
+
+namespace tg::cluster {
+
+struct FilterConfig {
+  double lining_window_m = 0.25;     // points this near the plain envelope feed the lining model
+  double cell_along_m = 0.5;         // lining cell along the track
+  double cell_across_m = 0.10;       // lining cell along the contour
+  double nominal_gap_m = 0.10;       // the GPR's working distance: the lining assumed where too few points tell
+  double fallback_sigma_m = 0.015;   // lining spread assumed there
+  int min_cell_points = 6;           // fewer: the cell says nothing about the lining
+  double proud_sigmas = 3.5;         // how far (in lining spreads) a point must stand out of the lining
+  double min_proud_m = 0.02;         // ... and at least this far
+};
+
+FilterConfig parse_filter_config(config::Node& node);
+
+struct Candidate {
+  uint32_t zone_index;       // into the zone points
+  bool intrusion;            // inside the inflated envelope
+  float lining_clearance_m;  // the lining's clearance at this point (model)
+  float proud_m;             // how far it stands out of the lining (lining - clearance)
+  float lining_sigma_m;      // spread of the lining's points there (range noise along its normal)
+};
+
+struct FilterResult {
+  std::vector<Candidate> candidates;  // in zone order
+  int64_t intrusion_points = 0;
+  int64_t proud_points = 0;
+  int64_t band_points = 0;            // in the band (margin .. band), proud or not
+  int64_t lining_cells = 0;           // cells with enough points to model the lining
+  int64_t fallback_points = 0;        // band points judged against the nominal lining
+};
+
+// zone: the sweep's points (watch distance >= band). band_m: the monitoring band (plain envelope).
+FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const envelope::SweptEnvelope& envelope,
+                            double band_m, const FilterConfig& config);
+
+}  // namespace tg::cluster

@@ -1,0 +1,165 @@
+#include "host/features/describe.hpp"
+
+#include <tg/obstacle.hpp>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/config.hpp"
+
+namespace tg::features {
+namespace {
+
+// The k-th smallest value, k = max(rank, quantile * n): one noisy point must not set the clearance.
+double low_quantile(std::vector<double>& v, double quantile, int rank) {
+  const size_t k = std::min(v.size() - 1, std::max(static_cast<size_t>(std::max(0, rank)),
+                                                   static_cast<size_t>(quantile * static_cast<double>(v.size()))));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// Unit normal of the lining at a cross-section point, pointing towards the envelope: minus the
+// gradient of the clearance (finite differences of the signed distance).
+Eigen::Vector2d towards_envelope(const envelope::ArmEnvelope& env, const Eigen::Vector2d& yz) {
+  constexpr double h = 0.005;
+  const double gy = env.clearance(yz + Eigen::Vector2d(h, 0)).plain_m - env.clearance(yz - Eigen::Vector2d(h, 0)).plain_m;
+  const double gz = env.clearance(yz + Eigen::Vector2d(0, h)).plain_m - env.clearance(yz - Eigen::Vector2d(0, h)).plain_m;
+  const Eigen::Vector2d g(-gy, -gz);
+  return g.norm() > 1e-9 ? Eigen::Vector2d(g.normalized()) : Eigen::Vector2d::Zero();
+}
+
+int8_t classify(const Obstacle& o, double along_m, double across_m, double slope, double proud_median_m,
+                bool intrusion_only, const FeatureConfig& c) {
+  if (intrusion_only && proud_median_m < c.lining_like_m && std::max(along_m, across_m) > c.compact_max_m) {
+    return tg::obstacle::CLASS_CROSS_SECTION_CHANGE;
+  }
+  if (along_m >= c.long_m && along_m >= c.elongation * across_m && across_m <= c.thin_m) {
+    return std::abs(slope) > c.slope ? tg::obstacle::CLASS_ANCHOR_SECTION : tg::obstacle::CLASS_CABLE;
+  }
+  if (o.box.extent_m[0] > c.compact_max_m) return tg::obstacle::CLASS_CATENARY_FRAME;
+  return tg::obstacle::CLASS_RAISED_OBJECT;
+}
+
+}  // namespace
+
+FeatureConfig parse_feature_config(config::Node& n) {
+  FeatureConfig c;
+  c.clearance_quantile = n.number("clearance_quantile", {0, 0.5}, c.clearance_quantile);
+  c.clearance_rank = static_cast<int>(n.integer("clearance_rank", {0, 100}, c.clearance_rank));
+  c.long_m = n.number("long_m", {0.05, 50, "m"}, c.long_m);
+  c.elongation = n.number("elongation", {1, 1000}, c.elongation);
+  c.thin_m = n.number("thin_m", {0.001, 2, "m"}, c.thin_m);
+  c.slope = n.number("slope", {0, 10, "m/m"}, c.slope);
+  c.compact_max_m = n.number("compact_max_m", {0.01, 10, "m"}, c.compact_max_m);
+  c.lining_like_m = n.number("lining_like_m", {0, 0.5, "m"}, c.lining_like_m);
+  c.flat_spread = n.number("flat_spread", {0, 10}, c.flat_spread);
+  n.finish();
+  return c;
+}
+
+std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context& ctx, const FeatureConfig& cfg) {
+  std::vector<Obstacle> out;
+  out.reserve(clusters.members.size());
+  std::vector<Eigen::Vector3d> xyz;
+  std::vector<double> clearance, clearance_now, proud, lining, sigma;
+  for (const auto& members : clusters.members) {
+    Obstacle o;
+    o.points = static_cast<int>(members.size());
+    xyz.clear();
+    clearance.clear();
+    clearance_now.clear();
+    proud.clear();
+    lining.clear();
+    sigma.clear();
+    double s_lo = INFINITY, s_hi = -INFINITY, ahead = INFINITY;
+    double sy = 0, sz = 0, ss = 0;
+    bool intrusion_only = true;
+    // Least-squares slope of the height above the lining along the track (anchor wires rise).
+    double sum_s = 0, sum_s2 = 0, sum_h = 0, sum_sh = 0;
+    int dir_sum = 0;
+    std::array<int, 4> per_actuator{};
+    for (uint32_t m : members) {
+      const auto& cand = ctx.candidates[m];
+      const auto& z = ctx.zone[cand.zone_index];
+      const Eigen::Vector3d p = ctx.map[z.index].xyz_m.cast<double>();
+      xyz.push_back(p);
+      clearance.push_back(z.clearance_m);
+      clearance_now.push_back(z.clearance_now_m);
+      proud.push_back(cand.proud_m);
+      lining.push_back(cand.lining_clearance_m);
+      sigma.push_back(cand.lining_sigma_m);
+      intrusion_only = intrusion_only && cand.intrusion;
+      s_lo = std::min(s_lo, static_cast<double>(z.s_m));
+      s_hi = std::max(s_hi, static_cast<double>(z.s_m));
+      ahead = std::min(ahead, static_cast<double>(z.ahead_m));
+      sy += z.y_m;
+      sz += z.z_m;
+      ss += z.s_m;
+      sum_s += z.s_m;
+      sum_s2 += static_cast<double>(z.s_m) * z.s_m;
+      const double height_here = cand.lining_clearance_m - z.clearance_m;
+      sum_h += height_here;
+      sum_sh += z.s_m * height_here;
+      dir_sum += z.direction;
+      ++per_actuator[static_cast<size_t>(std::clamp<int>(z.actuator, 0, 3))];
+    }
+    const double n = static_cast<double>(members.size());
+    o.direction = static_cast<int8_t>(dir_sum >= 0 ? 1 : -1);
+    o.actuator = static_cast<int>(std::max_element(per_actuator.begin(), per_actuator.end()) - per_actuator.begin());
+    o.min_m = o.max_m = xyz.front();
+    for (const auto& p : xyz) {
+      o.centroid_m += p;
+      o.min_m = o.min_m.cwiseMin(p);
+      o.max_m = o.max_m.cwiseMax(p);
+    }
+    o.centroid_m /= n;
+    o.lateral_m = sy / n;
+    o.vertical_m = sz / n;
+    o.distance_ahead_m = ahead;
+    o.chainage_near_m = ctx.chainage_m + s_lo;
+    o.chainage_far_m = ctx.chainage_m + s_hi;
+    // A cluster whose clearances spread no more than the range noise is one surface at one distance
+    // (the lining standing inwards, a face parallel to the envelope): its median is the unbiased
+    // estimate. Otherwise the nearest part counts: a low quantile, which noise biases low (safe side).
+    const double noise_m = median(sigma);
+    const double centre_m = median(clearance);
+    std::vector<double> dev;
+    for (double c : clearance) dev.push_back(std::abs(c - centre_m));
+    const bool flat = clearance.size() >= 30 && 1.4826 * median(dev) <= cfg.flat_spread * noise_m;
+    if (flat) {
+      o.clearance_m = centre_m;
+      o.clearance_now_m = median(clearance_now);
+    } else {
+      o.clearance_m = low_quantile(clearance, cfg.clearance_quantile, cfg.clearance_rank);
+      o.clearance_now_m = low_quantile(clearance_now, cfg.clearance_quantile, cfg.clearance_rank);
+    }
+    const double lining_m = median(lining);
+    o.height_m = std::max(0.0, lining_m - o.clearance_m);
+    o.box = fit_box(xyz);
+
+    // The lining's normal at the obstacle (vehicle frame: the path's heading turns it on a curve).
+    const Eigen::Vector2d n_yz = towards_envelope(ctx.envelope->working(), {o.lateral_m, o.vertical_m});
+    const double heading = ctx.curvature_per_m * (ss / n);
+    const Eigen::Vector3d normal = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0, n_yz.x(), n_yz.y());
+    const double proud_median = median(proud);
+    const bool on_lining = !intrusion_only || proud_median >= cfg.lining_like_m;
+    o.volume_m3 = estimate_volume(xyz, on_lining ? normal : Eigen::Vector3d::Zero(), o.height_m).volume_m3;
+
+    const double along = s_hi - s_lo;
+    const double across = o.box.extent_m[1];
+    const double var_s = sum_s2 / n - (sum_s / n) * (sum_s / n);
+    const double slope = var_s > 1e-6 ? (sum_sh / n - (sum_s / n) * (sum_h / n)) / var_s : 0.0;
+    o.obstacle_class = classify(o, along, across, slope, proud_median, intrusion_only, cfg);
+    out.push_back(o);
+  }
+  return out;
+}
+
+}  // namespace tg::features

@@ -1,0 +1,55 @@
+// Features of each cluster: what the decision and the operator need to know about an obstacle.
+// Position (centroid, PCA box, where in the cross-section the arm will meet it, how far ahead along the
+// path, its chainage span), size and volume (obb.hpp), how far it stands out of the lining, its
+// clearance to the envelope (robust: a low quantile, not the single nearest point, which range noise
+// sets), and its class from geometry:
+//   cable               long along the track, thin, lying along the lining
+//   anchor section      long along the track, thin, but leaving the lining (the wires rise to the anchor)
+//   cross-section change the lining itself (not proud of the local lining model) reaching into the envelope
+//   catenary frame      larger than a bracket (> compact_max_m), not long along the track
+//   raised object       compact, standing out of the lining (bolt, bracket, plate)
+// Pure.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "host/cluster/euclidean_cluster.hpp"
+#include "host/cluster/spatial_filter.hpp"
+#include "host/densify/dense_window.hpp"
+#include "host/envelope/sweep.hpp"
+#include "host/features/obstacle.hpp"
+
+namespace tg::config {
+class Node;
+}
+
+namespace tg::features {
+
+struct FeatureConfig {
+  double clearance_quantile = 0.05;   // the clearance reported is this quantile of the points' ...
+  int clearance_rank = 1;             // ... but never lower than this rank (0 = the nearest point)
+  double long_m = 0.8;                // cable / anchor section: at least this long along the track ...
+  double elongation = 5.0;            // ... and this many times longer than wide
+  double thin_m = 0.08;               // ... and at most this wide across
+  double slope = 0.03;                // anchor wires leave the lining at more than this (m per m)
+  double compact_max_m = 0.25;        // raised objects are no larger than this
+  double lining_like_m = 0.015;       // a cluster whose median stands less than this out of the lining is the lining
+  double flat_spread = 1.5;           // clearances spread (robust sigma) within this many noise sigmas: one surface
+};
+
+FeatureConfig parse_feature_config(config::Node& node);
+
+struct Context {
+  std::span<const densify::DensePoint> map;
+  std::span<const envelope::ZonePoint> zone;
+  std::span<const cluster::Candidate> candidates;  // the clustered points index these
+  const envelope::SweptEnvelope* envelope = nullptr;
+  double chainage_m = 0;        // of the vehicle origin at the map's time
+  double curvature_per_m = 0;   // of the predicted path
+};
+
+// One obstacle per cluster, in cluster order.
+std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context& context, const FeatureConfig& config);
+
+}  // namespace tg::features

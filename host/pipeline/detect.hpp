@@ -1,0 +1,42 @@
+// Risk detection on one dense map, in the order of the architecture: envelope sweep -> spatial filter
+// -> clustering -> features. The pipeline calls it once a cycle; the benchmark times exactly this.
+// Pure (the envelope must be posed at the arm's reported retraction before).
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "host/cluster/euclidean_cluster.hpp"
+#include "host/cluster/spatial_filter.hpp"
+#include "host/densify/dense_window.hpp"
+#include "host/envelope/sweep.hpp"
+#include "host/features/describe.hpp"
+
+namespace tg::pipeline {
+
+struct DetectionConfig {
+  cluster::FilterConfig filter;
+  cluster::ClusterConfig cluster;
+  features::FeatureConfig features;
+};
+
+struct Detection {
+  envelope::SweepCounters sweep;
+  cluster::FilterResult filter;
+  int clusters = 0;
+  std::vector<features::Obstacle> obstacles;  // one per cluster, largest first (not yet tracked or decided)
+  std::string problem;                        // why the map cannot be trusted ("" when it can)
+};
+
+// Buffers reused across cycles (no allocation in the steady state).
+struct DetectionWorkspace {
+  std::vector<envelope::ZonePoint> zone;
+  std::vector<Eigen::Vector3f> cluster_points;
+};
+
+Detection detect_obstacles(std::span<const densify::DensePoint> map, const envelope::SweptEnvelope& envelope,
+                           const envelope::PathPrediction& path, double chainage_m, const DetectionConfig& config,
+                           DetectionWorkspace& workspace);
+
+}  // namespace tg::pipeline

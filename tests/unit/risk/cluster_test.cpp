@@ -1,0 +1,112 @@
+// Euclidean clustering: split and join cases, against a brute-force reference.
+#include "host/cluster/euclidean_cluster.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+#include "tests/unit/risk/synthetic_tunnel.hpp"
+
+namespace tg::cluster {
+namespace {
+
+std::vector<Eigen::Vector3f> to_float(const std::vector<Eigen::Vector3d>& v) {
+  std::vector<Eigen::Vector3f> out;
+  for (const auto& p : v) out.push_back(p.cast<float>());
+  return out;
+}
+
+void expect_two_cables(double centre_distance_m, double noise_m) {
+  // Two 20 mm cables along the track, seen from below (the half facing the tunnel axis).
+  auto a = risk_test::sample_bar_surface({5, 0.0, 7.5}, {1, 0, 0}, 2.0, 0.010, 400, noise_m, 1, true, {0, 0, -1});
+  auto b = risk_test::sample_bar_surface({5, centre_distance_m, 7.5}, {1, 0, 0}, 2.0, 0.010, 400, noise_m, 2, true, {0, 0, -1});
+  a.insert(a.end(), b.begin(), b.end());
+  const auto c = euclidean_clusters(to_float(a), ClusterConfig{});
+  ASSERT_EQ(c.members.size(), 2u);
+  for (const auto& m : c.members) {  // each cluster is one cable, whole
+    std::set<bool> which;
+    for (uint32_t i : m) which.insert(i >= 400);
+    EXPECT_EQ(which.size(), 1u);
+    EXPECT_EQ(m.size(), 400u);
+  }
+}
+
+TEST(EuclideanCluster, TwoCablesFiveCentimetresApartAreTwoClusters) {
+  // 50 mm between the cables (70 mm centre to centre), with 5 mm noise across the track.
+  expect_two_cables(0.07, 0.005);
+  // 50 mm centre to centre (a 30 mm gap) with 1 mm noise.
+  expect_two_cables(0.05, 0.001);
+}
+
+TEST(EuclideanCluster, SparseSmallObjectScatteredAlongTheBeamStaysOneCluster) {
+  // A 5 mm x 60 mm bolt seen at grazing incidence: a few points scattered by range noise (mostly along
+  // the track, 3 cm) but only millimetres across it.
+  std::mt19937_64 rng(3);
+  std::normal_distribution<float> along(0, 0.03f), across(0, 0.003f);
+  std::uniform_real_distribution<float> height(0, 0.06f);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 6; ++i) pts.emplace_back(8.0f + along(rng), across(rng), 7.5f - height(rng));
+  ClusterConfig cfg;
+  const auto c = euclidean_clusters(pts, cfg);
+  ASSERT_EQ(c.members.size(), 1u);
+  EXPECT_EQ(c.members[0].size(), 6u);
+  // Isotropic clustering at the cross-track tolerance would break it up.
+  cfg.along_tolerance_m = cfg.tolerance_m;
+  EXPECT_NE(euclidean_clusters(pts, cfg).members.size(), 1u);
+}
+
+TEST(EuclideanCluster, SmallClustersAreDroppedAndLabelled) {
+  std::vector<Eigen::Vector3f> pts{{0, 0, 0}, {0.01f, 0, 0}, {0.02f, 0, 0}, {5, 5, 5}, {5.01f, 5, 5}};
+  ClusterConfig cfg;
+  cfg.min_points = 3;
+  const auto c = euclidean_clusters(pts, cfg);
+  ASSERT_EQ(c.members.size(), 1u);
+  EXPECT_EQ(c.label[3], -1);
+  EXPECT_EQ(c.label[0], 0);
+  cfg.max_points = 2;
+  cfg.min_points = 2;
+  EXPECT_EQ(euclidean_clusters(pts, cfg).members.size(), 1u);  // only the pair
+}
+
+TEST(EuclideanCluster, SameAsBruteForceOnRandomPoints) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 600; ++i) pts.emplace_back(u(rng) * 4, u(rng), u(rng));
+  ClusterConfig cfg;
+  cfg.min_points = 1;
+  const auto c = euclidean_clusters(pts, cfg);
+  // Brute force: connected components of the anisotropic neighbour graph.
+  const float sx = static_cast<float>(cfg.tolerance_m / cfg.along_tolerance_m), r2 = static_cast<float>(cfg.tolerance_m * cfg.tolerance_m);
+  std::vector<int> comp(pts.size(), -1);
+  int ncomp = 0;
+  for (size_t s = 0; s < pts.size(); ++s) {
+    if (comp[s] >= 0) continue;
+    std::vector<size_t> stack{s};
+    comp[s] = ncomp;
+    while (!stack.empty()) {
+      const size_t a = stack.back();
+      stack.pop_back();
+      for (size_t b = 0; b < pts.size(); ++b) {
+        if (comp[b] >= 0) continue;
+        Eigen::Vector3f d = pts[a] - pts[b];
+        d.x() *= sx;
+        if (d.squaredNorm() <= r2) {
+          comp[b] = ncomp;
+          stack.push_back(b);
+        }
+      }
+    }
+    ++ncomp;
+  }
+  ASSERT_EQ(static_cast<int>(c.members.size()), ncomp);
+  for (size_t a = 0; a < pts.size(); ++a) {
+    for (size_t b = a + 1; b < pts.size(); ++b) {
+      EXPECT_EQ(comp[a] == comp[b], c.label[a] == c.label[b]) << a << " " << b;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tg::cluster

@@ -1,0 +1,146 @@
+// The decision beyond the basic cases of tests/unit/host/decision_test.cpp: hysteresis, minimum hold,
+// reversal, one decision per direction, and the JSON-lines log.
+#include <tg/obstacle.hpp>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+
+#include "host/decision/decision.hpp"
+#include "host/decision/decision_log.hpp"
+
+namespace tg::decision {
+namespace {
+
+envelope::EnvelopeConfig two_actuators() {
+  envelope::EnvelopeConfig c;
+  c.actuators.push_back({"arm", {{0, 0}, {1, 0}, {1, 1}}, {0, -1}});
+  c.actuators.push_back({"antenna_1", {{0, 2}, {1, 2}, {1, 3}}, {0, -1}});
+  c.margin_m = 0.03;
+  c.arm_front_x_m = 0.75;
+  c.arm_rear_x_m = -0.75;
+  return c;
+}
+
+features::Obstacle tracked(int32_t id, double clearance_m, double ahead_m, double chainage_m, int direction = 1) {
+  features::Obstacle o;
+  o.track_id = id;
+  o.actuator = 1;
+  o.points = 10;
+  o.direction = static_cast<int8_t>(direction);
+  o.clearance_m = clearance_m;
+  o.distance_ahead_m = ahead_m;
+  o.chainage_near_m = chainage_m;
+  o.chainage_far_m = chainage_m + 0.1;
+  return o;
+}
+
+constexpr int64_t kS = 1'000'000'000;
+
+TEST(DecisionRisk, HysteresisKeepsAWarningThroughNoiseAtTheThreshold) {
+  Decision d(DecisionConfig{}, two_actuators());
+  // Clearance to the inflated envelope: -1 mm, +2 mm, -1 mm, +2 mm ...: one warning throughout.
+  for (int k = 0; k < 10; ++k) {
+    std::vector<features::Obstacle> obs{tracked(7, k % 2 ? 0.032 : 0.029, 12, 112)};
+    d.update(obs, {true, 100, 1.389, 1}, k * kS / 10);
+    EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_WARNING) << k;
+  }
+  // Well clear (beyond the 5 mm hysteresis): back to notice.
+  std::vector<features::Obstacle> obs{tracked(7, 0.036, 12, 112)};
+  d.update(obs, {true, 100, 1.389, 1}, kS);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_NOTICE);
+}
+
+TEST(DecisionRisk, HoldOnlyGrowsAndLastsTheMinimumHold) {
+  DecisionConfig cfg;
+  cfg.min_hold_s = 2.0;
+  Decision d(cfg, two_actuators());
+  std::vector<features::Obstacle> obs{tracked(3, -0.01, 10, 110)};
+  EXPECT_EQ(d.update(obs, {true, 100, 1.389, 1}, 0).retraction_mm[1], 40);
+  obs = {tracked(3, 0.0, 9, 110)};  // seen less deep later: the command does not shrink
+  EXPECT_EQ(d.update(obs, {true, 101, 1.389, 1}, kS / 10).retraction_mm[1], 40);
+  // The arm has passed it (trailing face beyond 110.1) but 2 s have not gone by since the last sighting.
+  std::vector<features::Obstacle> none;
+  EXPECT_EQ(d.update(none, {true, 111, 10, 1}, kS).retraction_mm[1], 40);
+  EXPECT_EQ(d.update(none, {true, 111, 10, 1}, kS / 10 + 2 * kS).retraction_mm[1], 0);
+}
+
+TEST(DecisionRisk, AReversalKeepsTheHoldUntilTheArmHasPassedAgain) {
+  Decision d(DecisionConfig{}, two_actuators());
+  std::vector<features::Obstacle> obs{tracked(5, -0.02, 10, 110)};
+  d.update(obs, {true, 100, 1.389, 1}, 0);
+  std::vector<features::Obstacle> none;
+  // Half-way past the obstacle the train stops, then reverses: the obstacle is now ahead of end B
+  // and within the heads' blind 3 m, so the hold must stay until the arm has left it behind again.
+  EXPECT_EQ(d.update(none, {true, 110.3, 0, 0}, 5 * kS).retraction_mm[1], 50);
+  EXPECT_EQ(d.update(none, {true, 110.0, 1.389, -1}, 6 * kS).retraction_mm[1], 50);
+  EXPECT_EQ(d.update(none, {true, 109.3, 1.389, -1}, 7 * kS).retraction_mm[1], 50);  // front face 110.05 > 110.0
+  EXPECT_EQ(d.update(none, {true, 109.2, 1.389, -1}, 8 * kS).retraction_mm[1], 0);   // front face 109.95: passed
+}
+
+TEST(DecisionRisk, OneDecisionPerDirection) {
+  Decision d(DecisionConfig{}, two_actuators());
+  // At standstill both ends are watched: one obstacle ahead of each.
+  std::vector<features::Obstacle> obs{tracked(1, 0.05, 8, 108, 1), tracked(2, -0.01, 6, 94, -1)};
+  const Command c = d.update(obs, {true, 100, 0, 0}, 0);
+  ASSERT_GE(c.urgent[0], 0);
+  ASSERT_GE(c.urgent[1], 0);
+  EXPECT_EQ(obs[static_cast<size_t>(c.urgent[0])].track_id, 1);
+  EXPECT_EQ(obs[static_cast<size_t>(c.urgent[1])].track_id, 2);
+  EXPECT_EQ(obs[static_cast<size_t>(c.urgent[1])].risk_level, +tg::obstacle::RISK_WARNING);
+  EXPECT_EQ(c.retraction_mm[1], 40);
+  EXPECT_EQ(c.leading, 0);
+  // Standing still nothing is reached: a warning, never an alarm.
+  EXPECT_EQ(c.risk_level, +tg::obstacle::RISK_WARNING);
+  EXPECT_TRUE(std::isinf(c.assessments[0].time_to_reach_s));
+}
+
+TEST(DecisionRisk, RetractionBeyondTheActuatorsTravelIsAnAlarm) {
+  DecisionConfig cfg;
+  cfg.max_retraction_mm = 100;
+  Decision d(cfg, two_actuators());
+  std::vector<features::Obstacle> obs{tracked(1, -0.2, 19, 119)};
+  const Command c = d.update(obs, {true, 100, 1.389, 1}, 0);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_ALARM);
+  EXPECT_EQ(c.retraction_mm[1], 100);
+}
+
+TEST(DecisionLogTest, EveryDecisionIsALineWithItsInputs) {
+  const std::string path = ::testing::TempDir() + "/decisions.jsonl";
+  std::remove(path.c_str());
+  Decision d(DecisionConfig{}, two_actuators());
+  {
+    DecisionLog log(path);
+    std::vector<features::Obstacle> none, obs{tracked(4, -0.023, 12.4, 112.4)};
+    for (int k = 0; k < 3; ++k) {  // quiet cycles: not a line each, counted in the next one
+      const Command quiet = d.update(none, {true, 100, 1.389, 1}, k * kS / 10);
+      EXPECT_FALSE(log.write({k * kS / 10, k, "ok", {true, 100, 1.389, 1}, 0, {}, 1000, 0.03, &none, &quiet}));
+    }
+    const Command c = d.update(obs, {true, 100.4, 1.389, 1}, 3 * kS / 10);
+    EXPECT_TRUE(log.write({3 * kS / 10, 3, "ok", {true, 100.4, 1.389, 1}, 0.002, {0, 10, 0, 0}, 1000, 0.03, &obs, &c}));
+    EXPECT_EQ(log.lines(), 1);
+  }
+  std::ifstream in(path);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  const auto j = nlohmann::json::parse(line);
+  EXPECT_EQ(j["quiet_cycles"], 3);
+  EXPECT_EQ(j["motion"]["chainage_m"], 100.4);
+  EXPECT_EQ(j["reported_retraction_mm"][1], 10);
+  EXPECT_EQ(j["curvature_per_m"], 0.002);
+  ASSERT_EQ(j["obstacles"].size(), 1u);
+  const auto& o = j["obstacles"][0];
+  EXPECT_EQ(o["track_id"], 4);
+  EXPECT_EQ(o["clearance_mm"], -23);
+  EXPECT_EQ(o["inflated_clearance_mm"], -53);
+  EXPECT_EQ(o["needed_mm"], 60);
+  EXPECT_EQ(o["risk"], +tg::obstacle::RISK_WARNING);
+  EXPECT_EQ(j["command"]["retraction_mm"][1], 60);
+  EXPECT_EQ(j["holds"].size(), 1u);
+  EXPECT_NE(j["command"]["reason"].get<std::string>().find("antenna_1"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace tg::decision

@@ -1,0 +1,191 @@
+// The swept envelope: exact geometric cases (plain and inflated contour, poses, curvature, direction).
+#include "host/envelope/sweep.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/config.hpp"
+#include "tests/unit/risk/synthetic_tunnel.hpp"
+
+namespace tg::envelope {
+namespace {
+
+// An antenna 1 m wide and 0.2 m deep at z 7.0 .. 7.2 (outer face up), on an arm that retracts down.
+EnvelopeConfig square_antenna() {
+  EnvelopeConfig c;
+  c.actuators.push_back({"arm", {{0.9, 4.5}, {1.1, 4.5}, {1.1, 6.0}, {0.9, 6.0}}, {0, -1}});
+  c.actuators.push_back({"antenna_1", {{-0.5, 7.0}, {0.5, 7.0}, {0.5, 7.2}, {-0.5, 7.2}}, {0, -1}});
+  c.margin_m = 0.03;
+  c.monitor_band_m = 0.08;
+  c.zone_near_m = 3;
+  c.zone_far_m = 20;
+  c.arm_front_x_m = 0.75;
+  c.arm_rear_x_m = -0.75;
+  return c;
+}
+
+densify::DensePoint at(double x, double y, double z) {
+  densify::DensePoint p{};
+  p.xyz_m = Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y), static_cast<float>(z));
+  return p;
+}
+
+TEST(EnvelopeSweep, PointJustInsideAndJustOutsideTheInflatedContour) {
+  SweptEnvelope e(square_antenna());
+  // 29 mm above the outer face: outside the plain envelope, inside the inflated one (margin 30 mm).
+  const auto inside = e.classify({10, 0, 7.229}, 0);
+  EXPECT_EQ(inside.actuator, 1);
+  EXPECT_NEAR(inside.clearance_m, 0.029, 1e-9);
+  EXPECT_LT(inside.clearance_m - e.margin_m(), 0.0);
+  // 31 mm: outside both.
+  const auto outside = e.classify({10, 0, 7.231}, 0);
+  EXPECT_NEAR(outside.clearance_m - e.margin_m(), 0.001, 1e-9);
+  // Beyond a corner the inflated envelope is round (Minkowski sum with a disc): 30 mm from the corner
+  // along the diagonal is exactly on it.
+  const double d = 0.03 / std::sqrt(2.0);
+  EXPECT_NEAR(e.classify({10, 0.5 + d, 7.2 + d}, 0).clearance_m - e.margin_m(), 0.0, 1e-9);
+  // Inside the contour: negative, the depth to the nearest face.
+  EXPECT_NEAR(e.classify({10, 0, 7.15}, 0).clearance_m, -0.05, 1e-9);
+}
+
+TEST(EnvelopeSweep, ReportedPoseMovesOnlyTheNowClearance) {
+  SweptEnvelope e(square_antenna());
+  e.set_reported_retraction_mm({0, 100, 0, 0});
+  const auto c = e.classify({10, 0, 7.25}, 0);
+  EXPECT_NEAR(c.clearance_m, 0.05, 1e-9);       // working position: what avoidance is computed from
+  EXPECT_NEAR(c.clearance_now_m, 0.15, 1e-9);   // the antenna is 100 mm further down now
+  e.set_reported_retraction_mm({200, 100, 0, 0});  // the arm carries the antenna
+  EXPECT_NEAR(e.classify({10, 0, 7.25}, 0).clearance_now_m, 0.35, 1e-9);
+}
+
+TEST(EnvelopeSweep, TrackCoordinatesFollowTheCurve) {
+  const double kappa = 1.0 / 300.0;  // 300 m radius, curving left
+  for (double s : {3.0, 10.0, 20.0}) {
+    for (double y : {-1.0, 0.0, 2.0}) {
+      const Eigen::Vector3d t(s, y, 7.1);
+      const Eigen::Vector3d v = vehicle_from_track(t, kappa);
+      EXPECT_NEAR((track_from_vehicle(v, kappa) - t).norm(), 0.0, 1e-9);
+    }
+  }
+  // The centre line 20 m along a 300 m curve is 0.667 m to the left of the vehicle's x axis.
+  const Eigen::Vector3d v = vehicle_from_track({20, 0, 0}, kappa);
+  EXPECT_NEAR(v.y(), 300.0 * (1 - std::cos(20.0 / 300.0)), 1e-9);
+  EXPECT_NEAR(v.y(), 0.6662, 1e-3);
+}
+
+TEST(EnvelopeSweep, SweepFollowsTheCurvatureAndTheDirection) {
+  SweptEnvelope e(square_antenna());
+  const double kappa = 1.0 / 300.0;
+  // A point 20 mm above the antenna's left end where the track will be 15 m on: in vehicle
+  // coordinates it lies 0.37 m further left, beyond the antenna, where a straight sweep misses it.
+  const Eigen::Vector3d p = vehicle_from_track({15.75, 0.45, 7.22}, kappa);
+  const Eigen::Vector3d behind = vehicle_from_track({-15.75, 0.45, 7.22}, kappa);
+  EXPECT_GT(p.y(), 0.8);
+  std::vector<densify::DensePoint> map{at(p.x(), p.y(), p.z()), at(behind.x(), behind.y(), behind.z()), at(2.0, 0, 7.22)};
+  std::vector<ZonePoint> zone;
+  auto n = e.sweep(map, {1, kappa}, 0.1, zone);
+  ASSERT_EQ(zone.size(), 1u);
+  EXPECT_EQ(zone[0].index, 0u);
+  EXPECT_EQ(zone[0].direction, 1);
+  EXPECT_NEAR(zone[0].ahead_m, 15.0, 1e-5);
+  EXPECT_NEAR(zone[0].clearance_m, 0.02, 1e-5);
+  EXPECT_EQ(n.watched, 1);
+  // Straight sweep: the point is 0.37 m off the antenna.
+  zone.clear();
+  e.sweep(map, {1, 0.0}, 0.1, zone);
+  EXPECT_TRUE(zone.empty());
+  // Travelling the other way: the point behind leads; at standstill both.
+  zone.clear();
+  e.sweep(map, {-1, kappa}, 0.1, zone);
+  ASSERT_EQ(zone.size(), 1u);
+  EXPECT_EQ(zone[0].index, 1u);
+  EXPECT_EQ(zone[0].direction, -1);
+  EXPECT_NEAR(zone[0].ahead_m, 15.0, 1e-5);
+  zone.clear();
+  e.sweep(map, {0, kappa}, 0.1, zone);
+  EXPECT_EQ(zone.size(), 2u);
+}
+
+TEST(EnvelopeSweep, ZoneLimitsAreAheadOfTheLeadingFace) {
+  SweptEnvelope e(square_antenna());
+  std::vector<densify::DensePoint> map{at(0.75 + 2.99, 0, 7.21), at(0.75 + 3.01, 0, 7.21), at(0.75 + 19.99, 0, 7.21),
+                                       at(0.75 + 20.01, 0, 7.21)};
+  std::vector<ZonePoint> zone;
+  e.sweep(map, {1, 0}, 0.1, zone);
+  ASSERT_EQ(zone.size(), 2u);
+  EXPECT_EQ(zone[0].index, 1u);
+  EXPECT_EQ(zone[1].index, 2u);
+}
+
+TEST(EnvelopeSweep, NonFinitePointsAreCountedNotUsed) {
+  SweptEnvelope e(square_antenna());
+  std::vector<densify::DensePoint> map{at(10, 0, 7.21), at(NAN, 0, 7.21), at(10, INFINITY, 7.21)};
+  std::vector<ZonePoint> zone;
+  const auto n = e.sweep(map, {1, 0}, 0.1, zone);
+  EXPECT_EQ(n.non_finite, 2);
+  EXPECT_EQ(zone.size(), 1u);
+}
+
+TEST(EnvelopeSweep, ArmStateOutOfRangeIsNamed) {
+  EXPECT_FALSE(retraction_problem({0, 100, 0, 0}, 4, 1000));
+  const auto p = retraction_problem({0, 1200, 0, 0}, 4, 1000);
+  ASSERT_TRUE(p);
+  EXPECT_NE(p->find("actuator 1"), std::string::npos) << *p;
+  EXPECT_NE(p->find("1200"), std::string::npos) << *p;
+  EXPECT_TRUE(retraction_problem({-300, 0, 0, 0}, 4, 1000));
+  EXPECT_FALSE(retraction_problem({0, 0, 0, 5000}, 3, 1000));  // only configured actuators count
+}
+
+TEST(EnvelopeSweep, ConfigRejectsANegativeMarginAndANonSimpleContour) {
+  auto negative = config::Node::parse(R"(
+margin_m: -0.01
+actuators:
+  - {name: arm, retract_direction: [0, -1], contour_m: [0, 0, 1, 0, 1, 1]}
+)");
+  try {
+    parse_envelope_config(negative);
+    FAIL() << "a negative margin was accepted";
+  } catch (const config::Error& e) {
+    EXPECT_NE(e.key().find("margin_m"), std::string::npos) << e.what();
+  }
+  auto bowtie = config::Node::parse(R"(
+actuators:
+  - {name: arm, retract_direction: [0, -1], contour_m: [0, 0, 1, 1, 1, 0, 0, 1]}
+)");
+  try {
+    parse_envelope_config(bowtie);
+    FAIL() << "a self-crossing contour was accepted";
+  } catch (const config::Error& e) {
+    EXPECT_NE(e.key().find("contour_m"), std::string::npos) << e.what();
+    EXPECT_NE(e.expected().find("simple polygon"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ContourFrame, CoordinateAlongTheContourIsContinuousAroundCorners) {
+  const Polygon square = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  ContourFrame f(square, 0.1);
+  // Perimeter 4 plus four quarter arcs of radius 0.1.
+  EXPECT_NEAR(f.perimeter_m(), 4 + 2 * 3.14159265358979 * 0.1, 1e-9);
+  // Walking around the square 0.1 outside, u grows steadily, including through the corner fans.
+  double last = -1;
+  int wraps = 0;
+  for (int k = 0; k <= 400; ++k) {
+    const double a = 2 * 3.14159265358979 * k / 400;
+    const Eigen::Vector2d p = Eigen::Vector2d(0.5, 0.5) + 0.75 * Eigen::Vector2d(std::cos(a), std::sin(a));
+    const auto c = f.at(p);
+    EXPECT_GT(c.signed_distance_m, 0);
+    if (c.u_m < last - 1) {
+      ++wraps;
+    } else if (last >= 0) {
+      EXPECT_LT(std::abs(c.u_m - last), 0.1);
+    }
+    last = c.u_m;
+  }
+  EXPECT_EQ(wraps, 1);
+  // A point standing out of the face shares its u with the face point below it.
+  EXPECT_NEAR(f.at({0.3, 1.05}).u_m, f.at({0.3, 1.2}).u_m, 1e-12);
+}
+
+}  // namespace
+}  // namespace tg::envelope

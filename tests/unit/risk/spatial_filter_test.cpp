@@ -1,0 +1,87 @@
+// The spatial filter on LiDAR-like dense maps: the lining 100 mm from the antennas is not an obstacle,
+// what stands out of it is, and the lining itself reaching into the inflated envelope is too.
+#include "host/cluster/spatial_filter.hpp"
+
+#include <gtest/gtest.h>
+
+#include "host/pipeline/detect.hpp"
+#include "tests/unit/risk/synthetic_tunnel.hpp"
+
+namespace tg::cluster {
+namespace {
+
+using risk_test::Box;
+using risk_test::SceneConfig;
+
+pipeline::Detection run(const SceneConfig& scene, const envelope::EnvelopeConfig& env_cfg) {
+  envelope::SweptEnvelope env(env_cfg);
+  const auto map = risk_test::make_dense_map(scene);
+  pipeline::DetectionWorkspace ws;
+  return pipeline::detect_obstacles(map, env, {1, 0.0}, 100.0, pipeline::DetectionConfig{}, ws);
+}
+
+TEST(SpatialFilter, CleanLiningGivesNoObstacle) {
+  // Ten different noise draws of a clean tunnel: the lining's range noise reaches into the band, but
+  // nothing stands proud of the lining model, so nothing is reported.
+  for (uint64_t seed = 1; seed <= 10; ++seed) {
+    SceneConfig scene;
+    scene.seed = seed;
+    const auto d = run(scene, risk_test::demo_envelope());
+    EXPECT_GT(d.sweep.watched, 1000) << "the lining near the antennas is seen";
+    EXPECT_GT(d.filter.lining_cells, 50);
+    EXPECT_EQ(d.obstacles.size(), 0u) << "seed " << seed << ": " << d.filter.proud_points << " proud, "
+                                      << d.filter.intrusion_points << " intrusion points";
+  }
+}
+
+TEST(SpatialFilter, FixedBandAloneWouldRaiseAlarmsOnLiningNoise) {
+  // Why the lining model: without it (everything in the band a candidate) the clean tunnel is full
+  // of "obstacles".
+  SceneConfig scene;
+  auto env_cfg = risk_test::demo_envelope();
+  envelope::SweptEnvelope env(env_cfg);
+  const auto map = risk_test::make_dense_map(scene);
+  pipeline::DetectionWorkspace ws;
+  pipeline::DetectionConfig cfg;
+  cfg.filter.proud_sigmas = 0;
+  cfg.filter.min_proud_m = -1;  // every band point passes
+  const auto d = pipeline::detect_obstacles(map, env, {1, 0.0}, 100.0, cfg, ws);
+  EXPECT_GT(d.obstacles.size(), 0u);
+}
+
+TEST(SpatialFilter, BoltStandingOutOfTheLiningIsFoundWithItsClearance) {
+  SceneConfig scene;
+  // A bracket 30 mm wide, 70 mm out of the lining above antenna 2's outer face (lining at
+  // (0.0, 7.891)), 5 m ahead.
+  const double lining_z = 7.891, x0 = 5.75;
+  scene.boxes.push_back({{x0, -0.015, lining_z - 0.070}, {x0 + 0.03, 0.015, lining_z + 0.02}});
+  const auto env_cfg = risk_test::demo_envelope();
+  const auto d = run(scene, env_cfg);
+  ASSERT_EQ(d.obstacles.size(), 1u) << d.filter.proud_points << " proud points";
+  const auto& o = d.obstacles[0];
+  envelope::SweptEnvelope env(env_cfg);
+  double truth = 1;
+  for (double y : {-0.015, 0.015}) truth = std::min(truth, env.classify({x0, y, lining_z - 0.070}, 0).clearance_m);
+  EXPECT_EQ(o.actuator, 2);
+  EXPECT_NEAR(o.clearance_m, truth, 0.01);  // the requirement: clearance error <= 1 cm
+  EXPECT_NEAR(o.distance_ahead_m, x0 - 0.75, 0.05);
+  EXPECT_NEAR(o.lateral_m, 0.0, 0.02);
+  EXPECT_NEAR(o.chainage_near_m, 100 + x0, 0.05);
+}
+
+TEST(SpatialFilter, LiningReachingIntoTheInflatedEnvelopeIsAnIntrusion) {
+  // The same tunnel, antenna 2 raised by 80 mm (as if the section narrowed by 80 mm): the lining is
+  // 20 mm from it, inside the 30 mm margin, everywhere along the zone.
+  auto env_cfg = risk_test::demo_envelope();
+  for (auto& v : env_cfg.actuators[2].contour_m) v += Eigen::Vector2d(0.3906, 0.9205) * 0.08;
+  SceneConfig scene;
+  const auto d = run(scene, env_cfg);
+  ASSERT_GE(d.obstacles.size(), 1u);
+  const auto& o = d.obstacles[0];
+  EXPECT_EQ(o.actuator, 2);
+  EXPECT_NEAR(o.clearance_m, 0.02, 0.015);
+  EXPECT_GT(d.filter.intrusion_points, 100);
+}
+
+}  // namespace
+}  // namespace tg::cluster
