@@ -24,6 +24,7 @@ struct CameraCounters {
   int64_t frames = 0;
   int64_t lost = 0;        // frames missing or incomplete (buffer timeouts, missing packets)
   int64_t resent = 0;      // packets recovered by resend (GigE Vision)
+  int64_t resend_requests = 0;  // packets asked for again (GigE Vision); more than resent: the camera did not answer
   int64_t malformed = 0;
   int64_t restarts = 0;    // reconnections after the camera disappeared
 };

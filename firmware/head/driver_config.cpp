@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "common/config.hpp"
+#include "common/pose.hpp"
 
 namespace tg::head {
 namespace {
@@ -81,6 +82,70 @@ void parse_lidar_driver(config::Node& lidar, const std::string& driver, LidarDri
     c.clock = n.choice("clock", {"auto", "ptp", "free"}, c.clock);
     n.finish();
   }
+}
+
+void parse_camera(config::Node& n, CameraConfig& c) {
+  c.driver = n.choice("driver", {"none", "sim", "aravis", "v4l2"}, c.driver);
+  c.rate_hz = n.number("rate_hz", {0.1, 120, "Hz"}, c.rate_hz);
+  if (auto mount = n.optional_map("mount")) {
+    const auto xyz = mount->numbers("xyz_m", 3, {-50, 50, "m"});
+    const auto rpy = mount->numbers("rpy_deg", 3, {-360, 360, "deg"});
+    mount->finish();
+    c.vehicle_from_camera = pose::from_xyz_rpy({xyz[0], xyz[1], xyz[2]}, {rpy[0], rpy[1], rpy[2]});
+  }
+  if (auto in = n.optional_map("intrinsics")) {
+    c.intrinsics.fx_px = in->number("fx_px", {1, 1e5, "px"});
+    c.intrinsics.fy_px = in->number("fy_px", {1, 1e5, "px"});
+    c.intrinsics.cx_px = in->number("cx_px", {0, 1e5, "px"});
+    c.intrinsics.cy_px = in->number("cy_px", {0, 1e5, "px"});
+    const auto d = in->numbers("distortion", 5, {-100, 100}, std::vector<double>(5, 0.0));
+    for (size_t i = 0; i < 5; ++i) c.intrinsics.distortion[i] = d[i];
+    in->finish();
+  }
+  if (auto j = n.optional_map("jpeg")) {
+    c.jpeg.quality = static_cast<int>(j->integer("quality", {1, 100}, c.jpeg.quality));
+    c.jpeg.max_width_px = static_cast<int>(j->integer("max_width_px", {64, 16384, "px"}, c.jpeg.max_width_px));
+    j->finish();
+  }
+  if (c.driver == "sim") {
+    if (auto s = n.optional_map("sim")) c.sim = sim::parse_sim_camera_config(*s);
+    const auto r = c.sim.resolved();
+    c.intrinsics = {r.fx_px, r.fy_px, r.cx_px, r.cy_px, r.distortion};
+  } else if (c.driver == "aravis") {
+    auto a = n.map("aravis");
+    auto& g = c.aravis;
+    g.name = a.text("name", g.name);
+    g.serial = a.text("serial", g.serial);
+    g.pixel_format = a.text("pixel_format", g.pixel_format);
+    g.exposure_us = a.number("exposure_us", {0, 1e7, "us"}, g.exposure_us);
+    g.frame_rate_hz = a.number("frame_rate_hz", {0, 1000, "Hz"}, g.frame_rate_hz);
+    g.packet_size_bytes = static_cast<int>(a.integer("packet_size_bytes", {0, 16384, "B"}, g.packet_size_bytes));
+    const std::string buffer = a.text("socket_buffer", std::string("auto"));
+    if (buffer == "auto") {
+      g.socket_buffer_auto = true;
+    } else {
+      try {
+        g.socket_buffer_bytes = std::stoi(buffer);
+        g.socket_buffer_auto = false;
+      } catch (const std::exception&) {
+        throw config::Error(a.key_path("socket_buffer"), buffer, "auto, or a size in bytes");
+      }
+    }
+    g.packet_resend = a.boolean("packet_resend", g.packet_resend);
+    g.packet_socket = a.boolean("packet_socket", g.packet_socket);
+    g.lost_after_ms = static_cast<int>(a.integer("lost_after_ms", {100, 60000, "ms"}, g.lost_after_ms));
+    a.finish();
+  } else if (c.driver == "v4l2") {
+    auto v = n.map("v4l2");
+    auto& g = c.v4l2;
+    g.device = v.text("device", g.device);
+    g.format = v.choice("format", {"yuyv", "mjpeg"}, g.format);
+    g.width_px = static_cast<int>(v.integer("width_px", {16, 16384, "px"}, g.width_px));
+    g.height_px = static_cast<int>(v.integer("height_px", {16, 16384, "px"}, g.height_px));
+    g.frame_rate_hz = v.number("frame_rate_hz", {1, 240, "Hz"}, g.frame_rate_hz);
+    v.finish();
+  }
+  n.finish();
 }
 
 void resolve_lidar_paths(LidarDriverConfigs& c, const std::string& dir) {

@@ -3,8 +3,15 @@
 // Paths are relative to the configuration file.
 #pragma once
 
+#include <Eigen/Geometry>
+
 #include <cstdint>
 #include <string>
+
+#include "firmware/camera/aravis_source.hpp"
+#include "firmware/camera/camera_chunker.hpp"
+#include "firmware/camera/v4l2_source.hpp"
+#include "firmware/sim/sim_camera.hpp"
 
 namespace tg::config {
 class Node;
@@ -59,6 +66,21 @@ struct LidarDriverConfigs {
   PcapDriverConfig pcap;
   LivoxDriverConfig livox;
 };
+
+struct CameraConfig {
+  std::string driver = "none";          // none, sim, aravis, v4l2
+  double rate_hz = 10;                  // JPEG frames published per second (frames in between are skipped)
+  Eigen::Isometry3d vehicle_from_camera = Eigen::Isometry3d::Identity();  // camera frame: x right, y down, z forward
+  camera::Intrinsics intrinsics;        // at the native resolution (sim: from the sim section)
+  camera::EncoderConfig jpeg;
+  sim::SimCameraConfig sim;
+  camera::AravisConfig aravis;
+  camera::V4l2Config v4l2;
+};
+
+// camera: {driver, rate_hz, mount: {xyz_m, rpy_deg}, intrinsics: {fx_px, fy_px, cx_px, cy_px, distortion},
+//          jpeg: {quality, max_width_px}, sim|aravis|v4l2: {...}}; finishes the node.
+void parse_camera(config::Node& camera, CameraConfig& out);
 
 // Reads the section of the chosen driver (lidar.<driver>); other drivers' sections are rejected as
 // unknown keys, so a config cannot carry settings that silently do nothing.

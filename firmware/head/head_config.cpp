@@ -38,6 +38,8 @@ HeadConfig parse_head_config(config::Node& root) {
   parse_lidar_driver(lidar, c.lidar.driver, c.lidar.drivers);
   lidar.finish();
 
+  if (auto cam = root.optional_map("camera")) parse_camera(*cam, c.camera);
+
   if (auto odom = root.optional_map("odometry")) {
     c.odometry.driver = odom->choice("driver", {"none", "sim"}, std::string("none"));
     c.odometry.rate_hz = odom->number("rate_hz", {1, 1000, "Hz"}, c.odometry.rate_hz);
@@ -47,7 +49,7 @@ HeadConfig parse_head_config(config::Node& root) {
   }
   root.finish();
 
-  const bool needs_world = c.lidar.driver == "sim" || c.odometry.driver == "sim";
+  const bool needs_world = c.lidar.driver == "sim" || c.odometry.driver == "sim" || c.camera.driver == "sim";
   if (needs_world && c.scenario_path.empty()) {
     throw config::Error(root.key_path("scenario"), "<missing>", "the path of a scenario file (a driver is 'sim')");
   }

@@ -32,6 +32,8 @@ struct HeadConfig {
     double rate_hz = 50;
   } odometry;
 
+  CameraConfig camera;        // driver "none" when the head has no camera
+
   double heartbeat_hz = 10;
 };
 

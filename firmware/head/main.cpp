@@ -15,6 +15,7 @@
 #include "common/clock.hpp"
 #include "common/heartbeat.hpp"
 #include "common/process.hpp"
+#include "firmware/head/camera_publisher.hpp"
 #include "firmware/head/head_config.hpp"
 #include "firmware/head/lidar_chunker.hpp"
 #include "firmware/head/sources.hpp"
@@ -32,7 +33,30 @@ struct LidarStats {
   // The driver's counters, copied by the LiDAR thread (drivers are not thread-safe).
   std::mutex mutex;
   lidar::SourceCounters counters;
+  std::string driver, device;
 };
+
+tg::device_status camera_status(const std::string& head_id, const head::CameraStatus& c, int64_t& last_problems) {
+  tg::device_status s{};
+  s.timestamp_ns = clock::now_ns();
+  s.head_id = head_id;
+  s.kind = tg::device_status::KIND_CAMERA;
+  s.driver = c.driver;
+  s.device = c.device;
+  const int64_t now = clock::monotonic_ns();
+  const bool ok = c.last_published_monotonic_ns != 0 && now - c.last_published_monotonic_ns < 2 * clock::kNsPerS;
+  const int64_t problems = c.counters.lost + c.counters.malformed + c.encode_failures;
+  s.state = !ok ? tg::device_status::STATE_LOST : problems > last_problems ? tg::device_status::STATE_DEGRADED : tg::device_status::STATE_OK;
+  s.detail = !ok ? "no image" + (c.last_problem.empty() ? "" : "; last: " + c.last_problem) : problems > last_problems ? c.last_problem : "";
+  last_problems = problems;
+  s.packets = c.counters.frames;
+  s.lost = c.counters.lost;
+  s.reordered = c.counters.resent;  // GigE Vision: packets recovered by resend (out of their order)
+  s.malformed = c.counters.malformed + c.encode_failures;
+  s.frames = c.published;
+  s.restarts = c.counters.restarts;
+  return s;
+}
 
 int run_head(int argc, char** argv) {
   CLI::App app{"tg-head: sensor-head process (LiDAR, camera, CAN) publishing over LCM"};
@@ -84,6 +108,7 @@ int run_head(int argc, char** argv) {
       {
         const std::lock_guard lock(stats.mutex);
         stats.counters = lidar_source->counters();
+        stats.device = lidar_source->device();
       }
       if (!frame) {
         if (lidar_source->finished()) {
@@ -98,6 +123,16 @@ int run_head(int argc, char** argv) {
       stats.last_frame_monotonic_ns.store(clock::monotonic_ns());
     }
   });
+
+  stats.driver = lidar_source->driver();
+  stats.device = lidar_source->device();
+  std::unique_ptr<head::CameraPublisher> camera;
+  std::thread camera_thread;
+  if (auto source = head::make_camera_source(cfg, sim_context)) {
+    camera = std::make_unique<head::CameraPublisher>(bus, cfg, boot_ns, std::move(source));
+    camera_thread = std::thread([&] { camera->run(); });
+  }
+  int64_t camera_problems = 0;
 
   HeartbeatPublisher heartbeat(bus, "tg-head", "HEAD", cfg.head_id,
                                static_cast<int64_t>(1e9 / cfg.heartbeat_hz));
@@ -122,9 +157,11 @@ int run_head(int argc, char** argv) {
                                                : "lidar: no frame for " + std::to_string(silent_ms) + " ms"));
     if (now >= next_status) {
       lidar::SourceCounters c;
+      std::string lidar_device;
       {
         const std::lock_guard lock(stats.mutex);
         c = stats.counters;
+        lidar_device = stats.device;
       }
       // Degraded: delivering, but the device sent something wrong or lost data since the last report.
       const bool new_problems = c.malformed + c.mismatched + c.lost + c.clock_steps > last_problem_count;
@@ -133,8 +170,8 @@ int run_head(int argc, char** argv) {
       s.timestamp_ns = clock::now_ns();
       s.head_id = cfg.head_id;
       s.kind = tg::device_status::KIND_LIDAR;
-      s.driver = lidar_source->driver();
-      s.device = lidar_source->device();
+      s.driver = stats.driver;
+      s.device = lidar_device;
       s.state = !lidar_ok ? tg::device_status::STATE_LOST
                 : new_problems ? tg::device_status::STATE_DEGRADED
                                : tg::device_status::STATE_OK;
@@ -148,11 +185,13 @@ int run_head(int argc, char** argv) {
       s.frames = c.frames;
       s.restarts = c.restarts;
       bus.publish(channel::device(cfg.head_id), s);
+      if (camera) bus.publish(channel::device(cfg.head_id), camera_status(cfg.head_id, camera->status(), camera_problems));
       next_status = now + clock::kNsPerS;
     }
   }
   heartbeat.tick(tg::heartbeat::STATE_STOPPING, "stop requested", true);
   lidar_thread.join();
+  if (camera_thread.joinable()) camera_thread.join();
   spdlog::info("head {} stopped after {} frames", cfg.head_id, stats.frames.load());
   return process::kExitOk;
 }

@@ -4,13 +4,14 @@
 
 #include "common/config.hpp"
 
+#include "firmware/camera/aravis_source.hpp"
+#include "firmware/camera/v4l2_source.hpp"
 #include "firmware/can/sim_odometry.hpp"
 #include "firmware/lidar/livox/livox_source.hpp"
 #include "firmware/lidar/ouster/ouster_decoder.hpp"
 #include "firmware/lidar/pcap/pcap_replay_source.hpp"
 #include "firmware/lidar/sim_source.hpp"
 #include "firmware/lidar/udp_source.hpp"
-
 
 namespace tg::head {
 namespace {
@@ -46,7 +47,6 @@ lidar::livox::LivoxDecoderConfig livox_decoder_config(const LivoxDriverConfig& l
 }
 
 }  // namespace
-
 
 std::unique_ptr<lidar::LidarSource> make_lidar_source(const HeadConfig& c, const SimContext& sim) {
   if (c.lidar.driver == "sim") {
@@ -116,6 +116,20 @@ std::unique_ptr<lidar::LidarSource> make_lidar_source(const HeadConfig& c, const
     return std::make_unique<lidar::livox::LivoxSource>(s);
   }
   throw std::logic_error("unknown LiDAR driver '" + c.lidar.driver + "' passed validation");
+}
+
+std::unique_ptr<camera::CameraSource> make_camera_source(const HeadConfig& c, const SimContext& sim) {
+  const auto& cam = c.camera;
+  if (cam.driver == "none") return nullptr;
+  if (cam.driver == "sim") {
+    if (sim.world == nullptr) throw std::logic_error("sim camera without a scenario");
+    return std::make_unique<sim::SimCamera>(*sim.world, cam.sim, cam.vehicle_from_camera, sim.motion);
+  }
+#ifdef TG_HAVE_ARAVIS
+  if (cam.driver == "aravis") return std::make_unique<camera::AravisSource>(cam.aravis);
+#endif
+  if (cam.driver == "v4l2") return std::make_unique<camera::V4l2Source>(cam.v4l2);
+  throw config::Error("camera.driver", cam.driver, "a camera driver built into this tg-head");
 }
 
 std::unique_ptr<can::OdometrySource> make_odometry_source(const HeadConfig& c, const SimContext& sim) {

@@ -3,6 +3,7 @@
 
 #include <memory>
 
+#include "firmware/camera/camera_source.hpp"
 #include "firmware/can/odometry_source.hpp"
 #include "firmware/head/head_config.hpp"
 #include "firmware/lidar/lidar_source.hpp"
@@ -20,6 +21,8 @@ struct SimContext {
 };
 
 std::unique_ptr<lidar::LidarSource> make_lidar_source(const HeadConfig& config, const SimContext& sim);
+// Null when the head has no camera (driver "none").
+std::unique_ptr<camera::CameraSource> make_camera_source(const HeadConfig& config, const SimContext& sim);
 // Null when the head carries no odometry (driver "none").
 std::unique_ptr<can::OdometrySource> make_odometry_source(const HeadConfig& config, const SimContext& sim);
 

@@ -4,3 +4,7 @@ tg_add_test(tg_integration_drivers
   SOURCES ouster_replay_test.cpp livox_emulator_test.cpp
   LIBS tg_common tg_pcap tg_lidar_io tg_host_core nlohmann_json::nlohmann_json NETNS LABELS integration drivers TIMEOUT 120)
 add_dependencies(tg_integration_drivers tg-head tg-host tg-livox-emu)
+
+tg_add_test(tg_integration_camera SOURCES camera_test.cpp LIBS tg_common tg_camera_drivers NETNS
+            LABELS integration drivers TIMEOUT 120)
+add_dependencies(tg_integration_camera tg-head)
