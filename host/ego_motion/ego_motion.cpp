@@ -167,6 +167,10 @@ EgoMotion::Prior EgoMotion::predict(int64_t time_ns, const decision::Motion& odo
   }
   const double dt_s = static_cast<double>(time_ns - time_ns_) * 1e-9;
   Vector6d xi = velocity_ * dt_s;
+  if (config_.rails_prior) {
+    xi.head<3>() *= config_.rotation_rate_decay;
+    xi(4) = xi(5) = 0;
+  }
   if (dt_s > config_.max_scan_gap_s) xi.setZero();  // too long ago to extrapolate
   if (odometry.valid && odometry_valid_) {
     // CAN odometry observes the along-track motion: it replaces the constant-velocity guess there.

@@ -39,12 +39,18 @@ struct EgoMotionConfig {
   GaussianMapConfig voxel;            // voxel_m is set per level
   RegistrationConfig registration;
   int map_keyframes = 10;
-  double keyframe_spacing_m = 1.0;    // a new keyframe when the train moved this far ...
+  double keyframe_spacing_m = 2.0;    // a new keyframe when the train moved this far ...
   double keyframe_rotation_deg = 2.0; // ... or turned this much since the last one
   double min_inlier_fraction = 0.3;   // below: registration failed
   double max_rms_m = 0.15;            // score above this: registration failed
   double max_correction_m = 0.5;      // registration moved the prior more than this: failed
   double max_scan_gap_s = 1.0;        // beyond: the constant-velocity model is not trusted
+  // The train runs on rails: in the vehicle frame it does not move sideways or up, and it turns only
+  // as slowly as the alignment curves. So the prior takes no lateral/vertical velocity, and the
+  // rotation rate is carried over damped by this factor per scan. why: along a degenerate direction
+  // the estimate is the prior; an undamped constant-velocity prior would integrate its own noise there.
+  bool rails_prior = true;
+  double rotation_rate_decay = 0.5;
   bool deskew = true;
 };
 

@@ -26,6 +26,8 @@ EgoMotionConfig parse_ego_motion_config(config::Node& n) {
   c.max_correction_m = n.number("max_correction_m", {0.001, 100.0, "m"}, c.max_correction_m);
   c.max_scan_gap_s = n.number("max_scan_gap_s", {0.05, 60.0, "s"}, c.max_scan_gap_s);
   c.deskew = n.boolean("deskew", c.deskew);
+  c.rails_prior = n.boolean("rails_prior", c.rails_prior);
+  c.rotation_rate_decay = n.number("rotation_rate_decay", {0.0, 1.0}, c.rotation_rate_decay);
   c.registration.max_iterations = static_cast<int>(n.integer("max_iterations", {1, 100}, c.registration.max_iterations));
   c.registration.robust_chi2 = n.number("robust_chi2", {0.5, 1000.0}, c.registration.robust_chi2);
   c.registration.use_degeneracy = n.boolean("degeneracy_check", c.registration.use_degeneracy);

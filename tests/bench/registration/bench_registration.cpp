@@ -16,6 +16,7 @@
 #include "firmware/lidar/ouster/frame_assembler.hpp"
 #include "firmware/lidar/ouster/metadata.hpp"
 #include "firmware/lidar/pcap/pcap_reader.hpp"
+#include "common/config.hpp"
 #include "host/densify/dense_window.hpp"
 #include "host/ego_motion/downsample.hpp"
 #include "host/ego_motion/ego_motion.hpp"
@@ -161,9 +162,9 @@ double arch_spread_m(const test::SimTunnel& sim, const Eigen::Isometry3d& truth,
   return std::sqrt(std::max(0.0, s2 / n - m * m));
 }
 
-json run_sim(const SimCase& c, int frames, const fs::path& out, json& manifest) {
+json run_sim(const SimCase& c, int frames, const ego::EgoMotionConfig& ego_config, const fs::path& out, json& manifest) {
   test::SimTunnel sim(c.config);
-  ego::EgoMotion ego;
+  ego::EgoMotion ego(ego_config);
   densify::DenseWindow window;
   json poses_truth = json::array(), poses_ours = json::array(), ms_ours = json::array(), status = json::array();
   json ndt = json::array(), frames_json = json::array(), pairs = json::array(), odom = json::array();
@@ -254,8 +255,8 @@ json run_sim(const SimCase& c, int frames, const fs::path& out, json& manifest) 
 }
 
 // The 3-frame Ouster OS-1-128 capture, decoded by the project's own decoder (firmware/lidar/ouster).
-std::vector<std::vector<Eigen::Vector3d>> ouster_frames(const fs::path& pcap, const fs::path& json) {
-  lidar::ouster::FrameAssembler assembler(lidar::ouster::load_metadata(json.string()));
+std::vector<std::vector<Eigen::Vector3d>> ouster_frames(const fs::path& pcap, const fs::path& metadata_path) {
+  lidar::ouster::FrameAssembler assembler(lidar::ouster::load_metadata(metadata_path.string()));
   std::vector<lidar::ouster::SensorFrame> frames;
   auto reader = pcap::PcapReader::open(pcap.string());
   while (auto d = reader.next()) {
@@ -301,7 +302,16 @@ int main(int argc, char** argv) {
   app.add_option("--sim-frames", sim_frames, "frames per simulated sequence");
   app.add_option("--repeats", repeats, "runs per real pair (median time)");
   app.add_flag("--smoke", smoke, "a few simulated frames only, no real data (ctest)");
+  bool sim_only = false;
+  app.add_flag("--sim-only", sim_only, "simulated sequences only");
+  std::string ego_config_path;
+  app.add_option("--ego-config", ego_config_path, "YAML with host.yaml's ego_motion keys (default: built-in defaults)");
   CLI11_PARSE(app, argc, argv);
+  ego::EgoMotionConfig ego_config;
+  if (!ego_config_path.empty()) {
+    auto node = config::Node::load_file(ego_config_path);
+    ego_config = ego::parse_ego_motion_config(node);
+  }
   if (const char* env = std::getenv("TG_SHARED_DATA")) data = env;
   const fs::path out(out_dir);
   fs::create_directories(out);
@@ -312,7 +322,7 @@ int main(int argc, char** argv) {
   }
 
   const fs::path real = fs::path(data) / "real";
-  if (!smoke) {
+  if (!smoke && !sim_only) {
     const fs::path hdl = real / "hdl32_pair_koide3";
     if (fs::exists(hdl / "251370668.pcd")) {
       std::fprintf(stderr, "HDL-32E pair\n");
@@ -384,7 +394,7 @@ int main(int argc, char** argv) {
   if (smoke) cases.resize(1);
   for (const auto& c : cases) {
     std::fprintf(stderr, "simulated %s, %d frames\n", c.name.c_str(), sim_frames);
-    results["datasets"].push_back(run_sim(c, sim_frames, out, manifest));
+    results["datasets"].push_back(run_sim(c, sim_frames, ego_config, out, manifest));
   }
   std::ofstream(out / "manifest.json") << manifest.dump(1) << "\n";
   std::ofstream(out / "results_cpp.json") << results.dump(1) << "\n";
