@@ -5,6 +5,7 @@ each sequence in order. One thread each. Writes results_peers.json in the same f
 results_cpp.json: per dataset and method, a list of {T (target from source, row-major 4x4), ms}."""
 import json
 import sys
+from importlib.metadata import version
 import time
 from pathlib import Path
 
@@ -54,9 +55,9 @@ def main():
     out = Path(sys.argv[1] if len(sys.argv) > 1 else "bench-registration")
     manifest = json.loads((out / "manifest.json").read_text())
     results = {"datasets": {}, "notes": [
-        f"small_gicp {getattr(small_gicp, '__version__', '?')}: align() timed whole (downsampling {DOWNSAMPLE_M} m, "
+        f"small_gicp {version('small_gicp')}: align() timed whole (downsampling {DOWNSAMPLE_M} m, "
         "covariances, k-d tree or voxel map of both clouds, registration), num_threads=1",
-        "KISS-ICP: register_frame timed whole, voxel 0.5 m, deskew off (inputs already deskewed), 1 thread; "
+        f"KISS-ICP {version('kiss-icp')}: register_frame timed whole, voxel 0.5 m, deskew off (inputs already deskewed), 1 thread; "
         "it runs each sequence in order (on KITTI its 5 frames, so no direct 0->4 registration)"]}
     for d in manifest["datasets"]:
         name = d["name"]

@@ -188,6 +188,13 @@ TEST(PipelineDenseMap, AccumulatesNFramesAndPublishesTheEgoMotion) {
       f.points.push_back({(lidar_from_vehicle * s.scan.points_m[i]).cast<float>(),
                           static_cast<int32_t>(s.scan.dt_ns[i] + 100'000'000), 40, 0});
     }
+    // Returns the ROI filter must drop before registration: the car body, the arm, beyond range, NaN.
+    // Reflectivity 7 marks them; none may reach the dense map.
+    const Eigen::Vector3d bad_vehicle[] = {{0.0, 0.0, 2.0}, {0.0, 1.0, 5.0}, {80.0, 0.0, 5.0}};
+    for (const auto& b : bad_vehicle) {
+      for (int i = 0; i < 50; ++i) f.points.push_back({(lidar_from_vehicle * b).cast<float>(), 0, 7, 0});
+    }
+    f.points.push_back({Eigen::Vector3f::Constant(std::nanf("")), 0, 7, 0});
     CycleInput in;
     in.frames = {&f, &f};  // the same frame twice (a paired head seen again): counted once
     in.time_ns = s.scan.time_ns;
@@ -202,6 +209,10 @@ TEST(PipelineDenseMap, AccumulatesNFramesAndPublishesTheEgoMotion) {
   EXPECT_GT(out.ego.inlier_fraction, 0.5);
   EXPECT_LT(out.ego.score_m, 0.05);
   EXPECT_TRUE(out.ego.degenerate_axes & 8u);  // along-track, in this smooth tube
+  for (const auto& p : pipe.dense_map()) ASSERT_NE(p.reflectivity, 7) << p.xyz_m.transpose();
+  EXPECT_EQ(out.roi.excluded, 100);  // car body and arm boxes
+  EXPECT_GE(out.roi.out_of_range, 50);
+  EXPECT_EQ(out.roi.not_finite, 1);
 }
 
 }  // namespace
