@@ -148,6 +148,15 @@ void parse_camera(config::Node& n, CameraConfig& c) {
   n.finish();
 }
 
+void parse_ptp(config::Node& n, timing::PtpMonitorConfig& c) {
+  c.uds_path = n.text("uds_address", c.uds_path);
+  if (c.uds_path.size() > 100) throw config::Error(n.key_path("uds_address"), c.uds_path, "a socket path of at most 100 characters");
+  c.domain = static_cast<int>(n.integer("domain", {0, 127}, c.domain));
+  c.clock_step_threshold_ns = n.integer("clock_step_threshold_ms", {1, 10000, "ms"}, c.clock_step_threshold_ns / 1'000'000) * 1'000'000;
+  c.offset_warn_ns = n.integer("offset_warn_us", {1, 10'000'000, "us"}, c.offset_warn_ns / 1000) * 1000;
+  n.finish();
+}
+
 void resolve_lidar_paths(LidarDriverConfigs& c, const std::string& dir) {
   c.ouster.metadata = resolve(c.ouster.metadata, dir);
   c.pcap.file = resolve(c.pcap.file, dir);

@@ -12,6 +12,7 @@
 #include "firmware/camera/camera_chunker.hpp"
 #include "firmware/camera/v4l2_source.hpp"
 #include "firmware/sim/sim_camera.hpp"
+#include "firmware/time/ptp_monitor.hpp"
 
 namespace tg::config {
 class Node;
@@ -81,6 +82,9 @@ struct CameraConfig {
 // camera: {driver, rate_hz, mount: {xyz_m, rpy_deg}, intrinsics: {fx_px, fy_px, cx_px, cy_px, distortion},
 //          jpeg: {quality, max_width_px}, sim|aravis|v4l2: {...}}; finishes the node.
 void parse_camera(config::Node& camera, CameraConfig& out);
+
+// ptp: {uds_address, domain, clock_step_threshold_ms, offset_warn_us}; finishes the node.
+void parse_ptp(config::Node& ptp, timing::PtpMonitorConfig& out);
 
 // Reads the section of the chosen driver (lidar.<driver>); other drivers' sections are rejected as
 // unknown keys, so a config cannot carry settings that silently do nothing.

@@ -39,6 +39,10 @@ HeadConfig parse_head_config(config::Node& root) {
   lidar.finish();
 
   if (auto cam = root.optional_map("camera")) parse_camera(*cam, c.camera);
+  if (auto ptp = root.optional_map("ptp")) {
+    c.ptp.emplace();
+    parse_ptp(*ptp, *c.ptp);
+  }
 
   if (auto odom = root.optional_map("odometry")) {
     c.odometry.driver = odom->choice("driver", {"none", "sim"}, std::string("none"));

@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 
+#include <optional>
 #include <string>
 
 #include "firmware/head/driver_config.hpp"
@@ -33,6 +34,7 @@ struct HeadConfig {
   } odometry;
 
   CameraConfig camera;        // driver "none" when the head has no camera
+  std::optional<timing::PtpMonitorConfig> ptp;  // ptp4l to watch; absent: PTP state unknown
 
   double heartbeat_hz = 10;
 };

@@ -19,6 +19,7 @@
 #include "firmware/head/head_config.hpp"
 #include "firmware/head/lidar_chunker.hpp"
 #include "firmware/head/sources.hpp"
+#include "firmware/time/ptp_monitor.hpp"
 #include "firmware/sim/scenario.hpp"
 #include "proto/channels.hpp"
 
@@ -35,6 +36,29 @@ struct LidarStats {
   lidar::SourceCounters counters;
   std::string driver, device;
 };
+
+// PTP as a device: packets = management answers, lost = requests unanswered, malformed = bad
+// answers, restarts = steps of this computer's clock.
+tg::device_status ptp_status(const std::string& head_id, const std::string& uds, const timing::PtpStatus& p,
+                             const timing::PtpMonitorConfig& cfg) {
+  tg::device_status s{};
+  s.timestamp_ns = clock::now_ns();
+  s.head_id = head_id;
+  s.kind = tg::device_status::KIND_PTP;
+  s.driver = "ptp4l";
+  s.device = uds;
+  const bool synced = p.port_state == timing::PortState::kSlave || p.port_state == timing::PortState::kMaster;
+  s.state = !p.reachable ? tg::device_status::STATE_LOST
+            : (!synced || (p.offset_valid && std::llabs(p.offset_ns) > cfg.offset_warn_ns)) ? tg::device_status::STATE_DEGRADED
+                                                                                        : tg::device_status::STATE_OK;
+  s.detail = p.detail;
+  s.packets = p.responses;
+  s.lost = std::max<int64_t>(0, p.requests - p.responses - 2);  // the last two may still be in flight
+  s.malformed = p.malformed;
+  s.frames = p.responses;
+  s.restarts = p.clock_steps;
+  return s;
+}
 
 tg::device_status camera_status(const std::string& head_id, const head::CameraStatus& c, int64_t& last_problems) {
   tg::device_status s{};
@@ -133,6 +157,9 @@ int run_head(int argc, char** argv) {
     camera_thread = std::thread([&] { camera->run(); });
   }
   int64_t camera_problems = 0;
+  std::unique_ptr<timing::PtpMonitor> ptp;
+  if (cfg.ptp) ptp = std::make_unique<timing::PtpMonitor>(*cfg.ptp);
+  int64_t clock_steps_seen = 0, last_clock_step_monotonic_ns = 0;
 
   HeartbeatPublisher heartbeat(bus, "tg-head", "HEAD", cfg.head_id,
                                static_cast<int64_t>(1e9 / cfg.heartbeat_hz));
@@ -151,10 +178,25 @@ int run_head(int argc, char** argv) {
     const int64_t last = stats.last_frame_monotonic_ns.load();
     const int64_t silent_ms = last == 0 ? -1 : (now - last) / clock::kNsPerMs;
     const bool lidar_ok = last != 0 && silent_ms < 500;
-    heartbeat.tick(lidar_ok ? tg::heartbeat::STATE_OK
-                            : (last == 0 ? tg::heartbeat::STATE_STARTING : tg::heartbeat::STATE_DEGRADED),
-                   lidar_ok ? "" : (last == 0 ? "waiting for the first LiDAR frame"
-                                               : "lidar: no frame for " + std::to_string(silent_ms) + " ms"));
+    int8_t state = lidar_ok ? tg::heartbeat::STATE_OK : (last == 0 ? tg::heartbeat::STATE_STARTING : tg::heartbeat::STATE_DEGRADED);
+    std::string detail = lidar_ok ? "" : (last == 0 ? "waiting for the first LiDAR frame" : "lidar: no frame for " + std::to_string(silent_ms) + " ms");
+    if (ptp) {
+      ptp->poll();
+      const auto& p = ptp->status();
+      heartbeat.message().ptp_port_state = timing::heartbeat_ptp_state(p);
+      heartbeat.message().ptp_offset_ns = p.offset_valid ? p.offset_ns : 0;
+      if (p.clock_steps > clock_steps_seen) {
+        clock_steps_seen = p.clock_steps;
+        last_clock_step_monotonic_ns = now;
+        spdlog::warn("system clock stepped by {} ms: time stamps across the step are not comparable", p.last_step_ns / clock::kNsPerMs);
+      }
+      // A step is flagged for 10 s, so that whoever watches the heartbeat sees it.
+      if (last_clock_step_monotonic_ns != 0 && now - last_clock_step_monotonic_ns < 10 * clock::kNsPerS) {
+        if (state == tg::heartbeat::STATE_OK) state = tg::heartbeat::STATE_DEGRADED;
+        detail += (detail.empty() ? "" : "; ") + std::string("system clock stepped by ") + std::to_string(p.last_step_ns / clock::kNsPerMs) + " ms";
+      }
+    }
+    heartbeat.tick(state, detail);
     if (now >= next_status) {
       lidar::SourceCounters c;
       std::string lidar_device;
@@ -186,6 +228,7 @@ int run_head(int argc, char** argv) {
       s.restarts = c.restarts;
       bus.publish(channel::device(cfg.head_id), s);
       if (camera) bus.publish(channel::device(cfg.head_id), camera_status(cfg.head_id, camera->status(), camera_problems));
+      if (ptp) bus.publish(channel::device(cfg.head_id), ptp_status(cfg.head_id, cfg.ptp->uds_path, ptp->status(), *cfg.ptp));
       next_status = now + clock::kNsPerS;
     }
   }

@@ -8,3 +8,5 @@ add_dependencies(tg_integration_drivers tg-head tg-host tg-livox-emu)
 tg_add_test(tg_integration_camera SOURCES camera_test.cpp LIBS tg_common tg_camera_drivers NETNS
             LABELS integration drivers TIMEOUT 120)
 add_dependencies(tg_integration_camera tg-head)
+tg_add_test(tg_integration_ptp SOURCES ptp_test.cpp LIBS tg_common tg_ptp tg_lcm_types NETNS LABELS integration drivers TIMEOUT 120)
+add_dependencies(tg_integration_ptp tg-head)
