@@ -148,6 +148,76 @@ void parse_camera(config::Node& n, CameraConfig& c) {
   n.finish();
 }
 
+namespace {
+
+can::SignalSpec parse_signal(config::Node& n) {
+  can::SignalSpec s;
+  s.present = true;
+  const std::string id = n.text("id");
+  try {
+    size_t used = 0;
+    const unsigned long v = std::stoul(id, &used, 0);
+    if (used != id.size() || v > 0x1fffffff) throw std::invalid_argument(id);
+    s.id = static_cast<uint32_t>(v);
+  } catch (const std::exception&) {
+    throw config::Error(n.key_path("id"), id, "a CAN id, decimal or 0x-hexadecimal, up to 29 bits");
+  }
+  s.extended = n.boolean("extended", s.id > 0x7ff);
+  s.start_bit = static_cast<int>(n.integer("start_bit", {0, 511}));
+  s.length_bits = static_cast<int>(n.integer("length_bits", {1, 64}));
+  s.little_endian = n.choice("byte_order", {"little", "big"}, std::string("little")) == "little";
+  s.is_signed = n.boolean("signed", false);
+  s.scale = n.number("scale", {-1e9, 1e9}, 1.0);
+  s.offset = n.number("offset", {-1e9, 1e9}, 0.0);
+  return s;
+}
+
+}  // namespace
+
+void parse_can_odometry(config::Node& odom, const std::string& driver, CanOdometryConfig& c) {
+  if (driver == "socketcan") {
+    auto n = odom.map("socketcan");
+    c.socketcan.interface = n.text("interface", c.socketcan.interface);
+    c.socketcan.reopen_ms = static_cast<int>(n.integer("reopen_ms", {10, 60000, "ms"}, c.socketcan.reopen_ms));
+    n.finish();
+  } else {
+    auto n = odom.map("candump");
+    c.candump.file = n.text("file");
+    c.candump.recorded_pace = n.choice("pace", {"recorded", "fast"}, std::string("recorded")) == "recorded";
+    c.candump.recorded_stamps = n.choice("timestamps", {"recorded", "now"}, std::string("recorded")) == "recorded";
+    c.candump.loop = n.boolean("loop", false);
+    n.finish();
+  }
+  auto l = odom.map("layout");
+  auto& y = c.layout;
+  y.start_chainage_m = l.number("start_chainage_m", {-1e7, 1e7, "m"}, y.start_chainage_m);
+  y.pulses_per_m = l.number("pulses_per_m", {0.001, 1e6, "pulses/m"}, y.pulses_per_m);
+  y.standstill_m_s = l.number("standstill_m_s", {0, 5, "m/s"}, y.standstill_m_s);
+  y.max_speed_m_s = l.number("max_speed_m_s", {1, 200, "m/s"}, y.max_speed_m_s);
+  if (auto t = l.optional_map("tachometer")) {
+    y.pulses = parse_signal(*t);
+    t->finish();
+  }
+  if (auto s = l.optional_map("speed")) {
+    y.speed = parse_signal(*s);
+    s->finish();
+  }
+  if (auto d = l.optional_map("direction")) {
+    y.direction = parse_signal(*d);
+    y.direction_forward = static_cast<uint64_t>(d->integer("forward", {0, 1e15}, 1));
+    y.direction_reverse = static_cast<uint64_t>(d->integer("reverse", {0, 1e15}, 2));
+    d->finish();
+  }
+  if (!y.pulses.present && !y.speed.present) {
+    throw config::Error(l.key_path("tachometer"), "<missing>", "a tachometer or a speed signal (the train's motion)");
+  }
+  l.finish();
+  for (const auto* s : {&y.pulses, &y.speed, &y.direction})
+    if (s->present) c.socketcan.ids.emplace_back(s->id, s->extended);
+}
+
+void resolve_can_paths(CanOdometryConfig& c, const std::string& dir) { c.candump.file = resolve(c.candump.file, dir); }
+
 void parse_ptp(config::Node& n, timing::PtpMonitorConfig& c) {
   c.uds_path = n.text("uds_address", c.uds_path);
   if (c.uds_path.size() > 100) throw config::Error(n.key_path("uds_address"), c.uds_path, "a socket path of at most 100 characters");

@@ -12,6 +12,7 @@
 #include "firmware/camera/camera_chunker.hpp"
 #include "firmware/camera/v4l2_source.hpp"
 #include "firmware/sim/sim_camera.hpp"
+#include "firmware/can/can_bus.hpp"
 #include "firmware/time/ptp_monitor.hpp"
 
 namespace tg::config {
@@ -82,6 +83,17 @@ struct CameraConfig {
 // camera: {driver, rate_hz, mount: {xyz_m, rpy_deg}, intrinsics: {fx_px, fy_px, cx_px, cy_px, distortion},
 //          jpeg: {quality, max_width_px}, sim|aravis|v4l2: {...}}; finishes the node.
 void parse_camera(config::Node& camera, CameraConfig& out);
+
+struct CanOdometryConfig {
+  can::SocketCanConfig socketcan;
+  can::CandumpConfig candump;
+  can::OdometryLayout layout;
+};
+
+// odometry.<driver> (socketcan: {interface, reopen_ms}; candump: {file, pace, timestamps, loop}) and
+// odometry.layout (firmware/can/README.md); does not finish the odometry node.
+void parse_can_odometry(config::Node& odometry, const std::string& driver, CanOdometryConfig& out);
+void resolve_can_paths(CanOdometryConfig& c, const std::string& config_dir);
 
 // ptp: {uds_address, domain, clock_step_threshold_ms, offset_warn_us}; finishes the node.
 void parse_ptp(config::Node& ptp, timing::PtpMonitorConfig& out);

@@ -45,8 +45,9 @@ HeadConfig parse_head_config(config::Node& root) {
   }
 
   if (auto odom = root.optional_map("odometry")) {
-    c.odometry.driver = odom->choice("driver", {"none", "sim"}, std::string("none"));
+    c.odometry.driver = odom->choice("driver", {"none", "sim", "socketcan", "candump"}, std::string("none"));
     c.odometry.rate_hz = odom->number("rate_hz", {1, 1000, "Hz"}, c.odometry.rate_hz);
+    if (c.odometry.driver == "socketcan" || c.odometry.driver == "candump") parse_can_odometry(*odom, c.odometry.driver, c.odometry.can);
     odom->finish();
   } else {
     c.odometry.driver = "none";
@@ -65,6 +66,7 @@ HeadConfig load_head_config(const std::string& path) {
   HeadConfig c = parse_head_config(root);
   // Driver files (metadata, captures) are relative to the configuration file too.
   resolve_lidar_paths(c.lidar.drivers, std::filesystem::path(path).parent_path().string());
+  resolve_can_paths(c.odometry.can, std::filesystem::path(path).parent_path().string());
   // A relative scenario path is relative to the configuration file, so a config folder moves whole.
   if (!c.scenario_path.empty() && c.scenario_path.front() != '/') {
     c.scenario_path = (std::filesystem::path(path).parent_path() / c.scenario_path).lexically_normal().string();

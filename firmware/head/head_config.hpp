@@ -29,8 +29,9 @@ struct HeadConfig {
   } lidar;
 
   struct Odometry {
-    std::string driver;       // "none" or "sim"
+    std::string driver;       // "none", "sim", "socketcan", "candump"
     double rate_hz = 50;
+    CanOdometryConfig can;    // socketcan / candump
   } odometry;
 
   CameraConfig camera;        // driver "none" when the head has no camera

@@ -19,6 +19,7 @@
 #include "firmware/head/head_config.hpp"
 #include "firmware/head/lidar_chunker.hpp"
 #include "firmware/head/sources.hpp"
+#include "firmware/can/can_bus.hpp"
 #include "firmware/time/ptp_monitor.hpp"
 #include "firmware/sim/scenario.hpp"
 #include "proto/channels.hpp"
@@ -57,6 +58,33 @@ tg::device_status ptp_status(const std::string& head_id, const std::string& uds,
   s.malformed = p.malformed;
   s.frames = p.responses;
   s.restarts = p.clock_steps;
+  return s;
+}
+
+// CAN as a device: packets = frames received, malformed = unparsable or implausible, frames =
+// odometry samples, restarts = bus-off recoveries and reopenings.
+tg::device_status can_status(const std::string& head_id, const can::CanOdometrySource& src, int64_t last_sample_monotonic_ns,
+                             int64_t& last_problems) {
+  const auto b = src.bus_counters();
+  const auto d = src.decoder_counters();
+  tg::device_status s{};
+  s.timestamp_ns = clock::now_ns();
+  s.head_id = head_id;
+  s.kind = tg::device_status::KIND_CAN;
+  s.driver = src.driver();
+  s.device = src.device();
+  const bool ok = last_sample_monotonic_ns != 0 && clock::monotonic_ns() - last_sample_monotonic_ns < clock::kNsPerS;
+  const int64_t problems = b.error_frames + b.malformed + d.implausible + d.out_of_order;
+  s.state = !ok ? tg::device_status::STATE_LOST : problems > last_problems ? tg::device_status::STATE_DEGRADED : tg::device_status::STATE_OK;
+  const std::string problem = !b.last_problem.empty() ? b.last_problem : d.last_problem;
+  s.detail = !ok ? "no odometry" + (problem.empty() ? "" : "; last: " + problem) : problems > last_problems ? problem : "";
+  last_problems = problems;
+  s.packets = b.frames;
+  s.lost = b.bus_off;
+  s.reordered = d.out_of_order;
+  s.malformed = b.malformed + d.implausible;
+  s.frames = d.samples;
+  s.restarts = b.restarts;
   return s;
 }
 
@@ -157,6 +185,8 @@ int run_head(int argc, char** argv) {
     camera_thread = std::thread([&] { camera->run(); });
   }
   int64_t camera_problems = 0;
+  int64_t can_problems = 0, last_odometry_monotonic_ns = 0;
+  const auto* can_odometry = dynamic_cast<const can::CanOdometrySource*>(odometry.get());
   std::unique_ptr<timing::PtpMonitor> ptp;
   if (cfg.ptp) ptp = std::make_unique<timing::PtpMonitor>(*cfg.ptp);
   int64_t clock_steps_seen = 0, last_clock_step_monotonic_ns = 0;
@@ -171,7 +201,10 @@ int run_head(int argc, char** argv) {
   while (process::sleep_ms(5)) {
     const int64_t now = clock::monotonic_ns();
     if (odometry && now >= next_odom) {
-      if (auto m = odometry->sample(clock::now_ns())) bus.publish(channel::kOdometry, *m);
+      if (auto m = odometry->sample(clock::now_ns())) {
+        bus.publish(channel::kOdometry, *m);
+        last_odometry_monotonic_ns = now;
+      }
       next_odom += odom_period_ns;
       if (next_odom < now) next_odom = now + odom_period_ns;  // fell behind: do not burst
     }
@@ -228,6 +261,7 @@ int run_head(int argc, char** argv) {
       s.restarts = c.restarts;
       bus.publish(channel::device(cfg.head_id), s);
       if (camera) bus.publish(channel::device(cfg.head_id), camera_status(cfg.head_id, camera->status(), camera_problems));
+      if (can_odometry) bus.publish(channel::device(cfg.head_id), can_status(cfg.head_id, *can_odometry, last_odometry_monotonic_ns, can_problems));
       if (ptp) bus.publish(channel::device(cfg.head_id), ptp_status(cfg.head_id, cfg.ptp->uds_path, ptp->status(), *cfg.ptp));
       next_status = now + clock::kNsPerS;
     }

@@ -10,3 +10,5 @@ tg_add_test(tg_integration_camera SOURCES camera_test.cpp LIBS tg_common tg_came
 add_dependencies(tg_integration_camera tg-head)
 tg_add_test(tg_integration_ptp SOURCES ptp_test.cpp LIBS tg_common tg_ptp tg_lcm_types NETNS LABELS integration drivers TIMEOUT 120)
 add_dependencies(tg_integration_ptp tg-head)
+tg_add_test(tg_integration_can SOURCES can_test.cpp LIBS tg_common tg_can_io tg_lcm_types NETNS LABELS integration drivers TIMEOUT 120)
+add_dependencies(tg_integration_can tg-head)
