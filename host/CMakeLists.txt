@@ -55,3 +55,6 @@ target_link_libraries(tg-lcm-echo PRIVATE tg_common CLI11::CLI11 nlohmann_json::
 add_library(tg_cloud_io STATIC tools/cloud_io/cloud_io.cpp)
 target_include_directories(tg_cloud_io PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(tg_cloud_io PUBLIC Eigen3::Eigen PRIVATE tg_build_flags)
+
+# Ground truth of simulated runs and the scorer (tg-sim-truth, tg-eval).
+add_subdirectory(tools/eval)

@@ -27,6 +27,7 @@ inline constexpr std::string_view kOdometry = "TG_ODOM";        // tg::odometry 
 inline constexpr std::string_view kArmState = "TG_ARM_STATE";   // tg::arm_state, republished by tg-host
 inline constexpr std::string_view kObstacles = "TG_OBSTACLES";  // tg::obstacle_list from tg-host
 inline constexpr std::string_view kRisk = "TG_RISK";            // tg::risk_decision from tg-host
+inline constexpr std::string_view kSimTruth = "TG_SIM_TRUTH";  // tg::sim_truth from tg-sim-truth (simulation only)
 inline constexpr std::string_view kEgoMotion = "TG_EGO_MOTION"; // tg::ego_motion from tg-host, per cycle
 
 }  // namespace tg::channel

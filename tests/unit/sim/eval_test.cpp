@@ -1,0 +1,214 @@
+// Ground truth and the scorer: static truth of an obstacle against its analytic figures, the
+// instant-by-instant truth against the arm envelope, the truth file round trip, and the scorer on a
+// scripted run (a detection, a warning, a miss, a false alarm).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <tg/obstacle.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "common/config.hpp"
+#include "firmware/sim/obstacle_builders.hpp"
+#include "host/tools/eval/scorer.hpp"
+#include "host/tools/eval/truth_file.hpp"
+#include "tests/support/test_env.hpp"
+
+namespace tg::eval {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+envelope::EnvelopeConfig demo_envelope() {
+  auto host = config::Node::load_file(test::source("deploy/config/demo/host.yaml"));
+  auto env = host.map("envelope");
+  return envelope::parse_envelope_config(env);
+}
+
+sim::Obstacle bolt(int32_t id, double chainage_m, double angle_deg, double diameter_m, double height_m) {
+  sim::Obstacle o = sim::make_raised_object(sim::default_double_track_section(), {chainage_m, angle_deg, 0, diameter_m, height_m, true});
+  o.id = id;
+  return o;
+}
+
+TEST(Truth, StaticTruthOfABoltIsItsAnalyticGeometry) {
+  const sim::TunnelWorld world(sim::default_double_track_section(), {bolt(1, 30.0, 67.0, 0.01, 0.08)});
+  sim::ConstantSpeedMotion m;
+  TruthModel model(world, m, demo_envelope());
+  const auto near = model.obstacles_near(25, 35);
+  ASSERT_EQ(near.size(), 1u);
+  const TruthObstacle& t = *near[0];
+  EXPECT_NEAR(t.width_m, 0.010, 0.0005);
+  EXPECT_NEAR(t.protrusion_m, 0.080, 0.0015);
+  EXPECT_NEAR(t.size_m.maxCoeff(), 0.080, 0.0015);
+  EXPECT_NEAR(t.volume_m3, kPi * 0.005 * 0.005 * 0.080, 0.03 * kPi * 0.005 * 0.005 * 0.080);
+  EXPECT_TRUE(t.compact);
+  EXPECT_TRUE(t.in_detection_width);  // 67 deg: under antenna 2
+  // The working clearance is that of the bolt's tip to antenna 2's contour.
+  const Eigen::Vector2d c = world.section().arcs[0].centre;
+  const Eigen::Vector2d tip = c + (6.4 - 0.08) * Eigen::Vector2d(std::cos(67 * kPi / 180), std::sin(67 * kPi / 180));
+  envelope::ArmEnvelope env(demo_envelope());
+  EXPECT_NEAR(t.clearance_working_m, env.clearance(tip).plain_m, 0.003);
+  EXPECT_EQ(t.actuator_working, 2);
+  // Outside the antennas' span (120 deg: beyond antenna 3) it is outside the detection width.
+  const sim::TunnelWorld w2(sim::default_double_track_section(), {bolt(2, 30.0, 120.0, 0.01, 0.08)});
+  TruthModel m2(w2, m, demo_envelope());
+  EXPECT_FALSE(m2.obstacles_near(25, 35).front()->in_detection_width);
+  EXPECT_NEAR(model.width_arc_m(), 5.0, 0.1);
+}
+
+TEST(Truth, SamplesFollowTheTrainAndTheArmPose) {
+  const sim::TunnelWorld world(sim::default_double_track_section(), {bolt(1, 30.0, 67.0, 0.01, 0.14)});
+  sim::ConstantSpeedMotion m;
+  m.epoch_ns = 0;
+  m.speed_m_s = 2.0;
+  m.start_chainage_m = 0;
+  const auto env = demo_envelope();
+  TruthModel model(world, m, env);
+  // At t = 4 s the train is at 8 m; the bolt (30 m, 5 mm radius) is 30 - 0.005 - 8 - 0.75 ahead.
+  const auto s = model.sample(4'000'000'000, {0, 0, 0, 0}, true, 1);
+  ASSERT_EQ(s.obstacles.size(), 1u);
+  EXPECT_NEAR(s.obstacles[0].distance_ahead_m, 30.0 - 0.005 - 8.0 - env.arm_front_x_m, 0.005);
+  EXPECT_FALSE(s.obstacles[0].in_zone);  // 21.2 m: beyond the zone
+  const auto at_10 = model.sample(10'000'000'000, {0, 0, 0, 0}, true, 1);  // 20 m: 9.2 m ahead
+  ASSERT_EQ(at_10.obstacles.size(), 1u);
+  EXPECT_TRUE(at_10.obstacles[0].in_zone);
+  const double working = at_10.obstacles[0].clearance_zone_m;
+  EXPECT_LT(working, 0.0);  // 140 mm proud: inside antenna 2
+  EXPECT_NEAR(at_10.obstacles[0].clearance_zone_now_m, working, 1e-9);
+  // With antenna 2 retracted by 100 mm the clearance the arm has now grows by about that much.
+  const auto retracted = model.sample(10'000'000'000, {0, 0, 100, 0}, true, 1);
+  EXPECT_NEAR(retracted.obstacles[0].clearance_zone_m, working, 1e-9);
+  EXPECT_GT(retracted.obstacles[0].clearance_zone_now_m, working + 0.08);
+  // Alongside the arm (train at 30 m, t = 15 s) the collision check applies.
+  const auto alongside = model.sample(15'000'000'000, {0, 0, 0, 0}, true, 1);
+  EXPECT_TRUE(alongside.obstacles[0].at_arm);
+  EXPECT_NEAR(alongside.obstacles[0].clearance_arm_m, working, 0.003);
+}
+
+TEST(TruthFile, RoundTripsEveryRecord) {
+  const sim::TunnelWorld world(sim::default_double_track_section(),
+                               {bolt(1, 30.0, 67.0, 0.01, 0.14), [] {
+                                  auto t = sim::make_transition(sim::default_double_track_section(), {40.0, 1.0, 3.0, 0.05, 40, 100});
+                                  t.id = 2;
+                                  return t;
+                                }()});
+  sim::ConstantSpeedMotion m;
+  m.epoch_ns = 100;
+  m.speed_m_s = 0;
+  m.set_profile({{3.0, 0.5, 10.0}});
+  TruthModel model(world, m, demo_envelope());
+  TruthHeader h;
+  h.scenario = "t";
+  h.epoch_ns = m.epoch_ns;
+  h.profile = m.profile();
+  const std::string path = test::temp_dir("truth_file") + "/truth.jsonl";
+  {
+    std::ofstream out(path);
+    out << header_json(h).dump() << "\n";
+    for (const auto* o : model.obstacles_near(0, 100)) out << obstacle_json(*o).dump() << "\n";
+    out << sample_json(model.sample(12'000'000'000, {1, 2, 3, 4}, true, 1)).dump() << "\n";
+    out << R"({"type":"end","t_ns":5})" << "\n";
+  }
+  const TruthRecord r = read_truth_file(path);
+  EXPECT_TRUE(r.ended);
+  ASSERT_EQ(r.obstacles.size(), 2u);
+  EXPECT_EQ(r.obstacles.at(2).parts.size(), 4u);  // a ramp, 3 m at full depth in 2 pieces, a ramp
+  EXPECT_EQ(r.obstacles.at(2).parts[1].band.depth_end_m, 0.05);
+  EXPECT_NEAR(r.obstacles.at(1).protrusion_m, 0.14, 0.0015);
+  ASSERT_EQ(r.samples.size(), 1u);
+  EXPECT_EQ(r.samples[0].retraction_mm[3], 4);
+  EXPECT_NEAR(r.header.motion().chainage_at(m.epoch_ns + 12'000'000'000), m.chainage_at(m.epoch_ns + 12'000'000'000), 1e-9);
+  std::ofstream(path, std::ios::app) << "{not json\n";
+  EXPECT_THROW(read_truth_file(path), std::runtime_error);
+}
+
+TEST(TruthFile, AFullSimTruthMessageFitsOneDatagram) {
+  TruthSample s;
+  for (int i = 0; i < 300; ++i) s.obstacles.push_back({i, 1.0 * i, true, -0.1, 0.0, false, 0, 2, {1, 2, 3}});
+  const tg::sim_truth m = to_message(s, {});
+  EXPECT_EQ(m.nobstacles, tg::sim_truth::MAX_OBSTACLES);
+  EXPECT_EQ(m.dropped, 100);
+  EXPECT_LT(m.getEncodedSize(), 60000);
+}
+
+// A scripted run: the train passes a 140 mm bracket-like bolt; the host reports it with a warning
+// from 18 m, and once reports a warning where nothing is.
+TEST(Scorer, DetectionsWarningsErrorsAndFalseAlarmsOfAScriptedRun) {
+  const sim::TunnelWorld world(sim::default_double_track_section(),
+                               {bolt(1, 30.0, 67.0, 0.01, 0.14), bolt(2, 32.0, 60.0, 0.008, 0.08)});
+  sim::ConstantSpeedMotion m;
+  m.epoch_ns = 0;
+  m.speed_m_s = 2.0;
+  const auto env = demo_envelope();
+  TruthModel model(world, m, env);
+  TruthRecord r;
+  r.header.epoch_ns = 0;
+  r.header.speed_m_s = 2.0;
+  r.header.zone_near_m = env.zone_near_m;
+  r.header.zone_far_m = env.zone_far_m;
+  r.header.width_arc_m = model.width_arc_m();
+  SystemRun run;
+  for (int64_t t = 0; t <= 16'000'000'000; t += 100'000'000) {
+    r.samples.push_back(model.sample(t, {0, 0, 0, 0}, true, 1));
+    const auto& s = r.samples.back();
+    tg::obstacle_list l{};
+    l.timestamp_ns = t;
+    for (const auto& o : s.obstacles) {
+      if (o.id != 1 || o.distance_ahead_m > 18.0 || o.distance_ahead_m < 3.0) continue;
+      tg::obstacle rep{};
+      rep.risk_level = tg::obstacle::RISK_WARNING;
+      rep.obstacle_class = tg::obstacle::CLASS_RAISED_OBJECT;
+      for (int k = 0; k < 3; ++k) rep.centroid_mm[k] = static_cast<int32_t>(std::lround((o.centroid_vehicle_m[k] + (k == 1 ? 0.02 : 0.0)) * 1000));
+      rep.clearance_mm = static_cast<int32_t>(std::lround(o.clearance_zone_m * 1000)) - 10;
+      rep.size_mm[0] = 140;
+      rep.size_mm[1] = rep.size_mm[2] = 10;
+      rep.volume_cm3 = static_cast<float>(kPi * 0.25 * 14);
+      l.obstacles.push_back(rep);
+    }
+    if (t == 5'000'000'000) {  // a warning in the middle of nowhere
+      tg::obstacle ghost{};
+      ghost.risk_level = tg::obstacle::RISK_WARNING;
+      ghost.centroid_mm[0] = 8000;
+      ghost.centroid_mm[2] = 7000;
+      l.obstacles.push_back(ghost);
+    }
+    l.nobstacles = static_cast<int32_t>(l.obstacles.size());
+    run.lists.push_back(l);
+  }
+  for (const auto* o : model.obstacles_near(-100, 100)) r.obstacles[o->id] = *o;
+  const Score s = score(r, run);
+  ASSERT_EQ(s.obstacles.size(), 2u);
+  const ObstacleScore& hit = s.obstacles[0].id == 1 ? s.obstacles[0] : s.obstacles[1];
+  const ObstacleScore& missed = s.obstacles[0].id == 1 ? s.obstacles[1] : s.obstacles[0];
+  EXPECT_TRUE(hit.expected_detection);
+  EXPECT_TRUE(hit.expected_warning);
+  EXPECT_TRUE(hit.detected);
+  EXPECT_TRUE(hit.warned);
+  EXPECT_NEAR(hit.first_warning_m, 18.0, 0.25);
+  EXPECT_NEAR(hit.warning_delay_s, 1.0, 0.1);  // from 20 m to 18 m at 2 m/s, in 0.1 s cycles
+  EXPECT_NEAR(hit.position_error_m, 0.02, 0.001);
+  EXPECT_NEAR(hit.clearance_error_m, -0.010, 0.001);
+  EXPECT_NEAR(hit.class_accuracy, 1.0, 1e-12);
+  EXPECT_NEAR(hit.volume_error, 0.0, 0.05);
+  EXPECT_FALSE(missed.detected);
+  EXPECT_TRUE(missed.expected_detection);
+  EXPECT_EQ(s.false_alarms, 1);
+  ASSERT_EQ(s.false_detections.size(), 1u);
+  EXPECT_NEAR(s.km, 0.032, 1e-9);
+  // The requirement table says so.
+  auto row = [&](const std::string& start) {
+    for (const auto& x : s.rows)
+      if (x.requirement.rfind(start, 0) == 0) return x;
+    ADD_FAILURE() << "no row " << start;
+    return RequirementRow{};
+  };
+  EXPECT_EQ(row("raised objects >= 5 mm").pass, "no");
+  EXPECT_EQ(row("raised objects >= 5 mm").measured.substr(0, 3), "1/2");
+  EXPECT_EQ(row("position error").pass, "yes");
+  EXPECT_EQ(row("false alarms").pass, "no");
+}
+
+}  // namespace
+}  // namespace tg::eval
