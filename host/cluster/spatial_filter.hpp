@@ -27,7 +27,7 @@ class Node;
 namespace tg::cluster {
 
 struct FilterConfig {
-  double lining_window_m = 0.25;     // points this near the plain envelope feed the lining model
+  double lining_window_m = 0.15;     // points this near the plain envelope feed the lining model
   double cell_along_m = 0.5;         // lining cell along the track
   double cell_across_m = 0.10;       // lining cell along the contour
   double nominal_gap_m = 0.10;       // the GPR's working distance: the lining assumed where too few points tell
@@ -42,6 +42,8 @@ FilterConfig parse_filter_config(config::Node& node);
 struct Candidate {
   uint32_t zone_index;       // into the zone points
   bool intrusion;            // inside the inflated envelope
+  int8_t actuator;           // nearest actuator (exact)
+  float clearance_m;         // exact signed distance to the plain working-position envelope
   float lining_clearance_m;  // the lining's clearance at this point (model)
   float proud_m;             // how far it stands out of the lining (lining - clearance)
   float lining_sigma_m;      // spread of the lining's points there (range noise along its normal)
@@ -54,6 +56,7 @@ struct FilterResult {
   int64_t band_points = 0;            // in the band (margin .. band), proud or not
   int64_t lining_cells = 0;           // cells with enough points to model the lining
   int64_t fallback_points = 0;        // band points judged against the nominal lining
+  int64_t refined_points = 0;         // grid clearances replaced by exact ones (near the band's edge)
 };
 
 // zone: the sweep's points (watch distance >= band). band_m: the monitoring band (plain envelope).

@@ -9,41 +9,14 @@ namespace {
 
 // Below this curvature (radius > 10,000 km) the path is a straight line to double precision here.
 constexpr double kStraight = 1e-7;
+constexpr double kGridStep_m = SweptEnvelope::kGridStep_m;
+constexpr double kGridError_m = SweptEnvelope::kGridError_m;
 
 // Lower bound of the distance from p to anything inside the box [lo, hi].
 double box_distance(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, const Eigen::Vector2d& p) {
   const double dy = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
   const double dz = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
   return std::sqrt(dy * dy + dz * dz);
-}
-
-Eigen::Vector2d polygon_centroid(const Polygon& poly) {
-  double area2 = 0;
-  Eigen::Vector2d c = Eigen::Vector2d::Zero();
-  for (size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const double cr = poly[j].x() * poly[i].y() - poly[i].x() * poly[j].y();
-    area2 += cr;
-    c += (poly[j] + poly[i]) * cr;
-  }
-  return c / (3.0 * area2);
-}
-
-struct Nearest {
-  double distance_m;
-  int actuator;
-};
-
-// Signed distance to the nearest of the contours, skipping those whose bounding box is farther than
-// the best so far (the box distance bounds the distance to the contour from below).
-Nearest nearest(const std::vector<Polygon>& contours, const std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>>& boxes,
-                const Eigen::Vector2d& p) {
-  Nearest best{std::numeric_limits<double>::infinity(), -1};
-  for (size_t i = 0; i < contours.size(); ++i) {
-    if (box_distance(boxes[i].first, boxes[i].second, p) >= best.distance_m) continue;
-    const double d = signed_distance(contours[i], p);
-    if (d < best.distance_m) best = {d, static_cast<int>(i)};
-  }
-  return best;
 }
 
 std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_of(const std::vector<Polygon>& contours) {
@@ -60,6 +33,62 @@ std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_of(const std::vec
 }
 
 }  // namespace
+
+// The working envelope sampled on nodes (y0 + i h, z0 + j h): signed distance (bilinear between nodes:
+// within h / sqrt(2) of the exact value, the field being 1-Lipschitz), nearest actuator and contour
+// coordinate (nearest node).
+struct SweptEnvelope::Grid {
+  static constexpr int kCoarse = 8;  // fine steps per coarse cell
+  double y0, z0;
+  int ny, nz;
+  std::vector<float> distance;
+  std::vector<float> u;
+  std::vector<int8_t> actuator;
+  // The smallest node distance of each coarse cell (8 cm): most points of a dense map lie far from the
+  // envelope, and one look into this small table (in cache) rejects them.
+  int cy = 0, cz = 0;
+  std::vector<float> coarse_min;
+
+  void build_coarse() {
+    cy = (ny - 1) / kCoarse + 1;
+    cz = (nz - 1) / kCoarse + 1;
+    coarse_min.assign(static_cast<size_t>(cy) * static_cast<size_t>(cz), INFINITY);
+    for (int j = 0; j < nz; ++j) {
+      for (int i = 0; i < ny; ++i) {
+        const float d = distance[static_cast<size_t>(j) * static_cast<size_t>(ny) + static_cast<size_t>(i)];
+        // A node on a coarse cell's edge belongs to both cells around it.
+        for (int cj : {j / kCoarse, (j - 1) / kCoarse}) {
+          for (int ci : {i / kCoarse, (i - 1) / kCoarse}) {
+            if (ci < 0 || cj < 0 || ci >= cy || cj >= cz) continue;
+            float& m = coarse_min[static_cast<size_t>(cj) * static_cast<size_t>(cy) + static_cast<size_t>(ci)];
+            m = std::min(m, d);
+          }
+        }
+      }
+    }
+  }
+  // Lower bound of the node distances around the point (infinite off the grid).
+  double coarse_bound(double y, double z) const {
+    const double fy = (y - y0) * (1.0 / kGridStep_m), fz = (z - z0) * (1.0 / kGridStep_m);
+    if (!(fy >= 0 && fz >= 0 && fy < ny - 1 && fz < nz - 1)) return INFINITY;
+    const int ci = static_cast<int>(fy) / kCoarse, cj = static_cast<int>(fz) / kCoarse;
+    return coarse_min[static_cast<size_t>(cj) * static_cast<size_t>(cy) + static_cast<size_t>(ci)];
+  }
+
+  bool lookup(double y, double z, double* d, double* u_m, int* act) const {
+    const double fy = (y - y0) * (1.0 / kGridStep_m), fz = (z - z0) * (1.0 / kGridStep_m);
+    if (!(fy >= 0 && fz >= 0 && fy < ny - 1 && fz < nz - 1)) return false;
+    const int i = static_cast<int>(fy), j = static_cast<int>(fz);
+    const double ty = fy - i, tz = fz - j;
+    const size_t k = static_cast<size_t>(j) * static_cast<size_t>(ny) + static_cast<size_t>(i);
+    const size_t up = static_cast<size_t>(ny);
+    *d = (1 - tz) * ((1 - ty) * distance[k] + ty * distance[k + 1]) + tz * ((1 - ty) * distance[k + up] + ty * distance[k + up + 1]);
+    const size_t nearest = k + (ty >= 0.5 ? 1 : 0) + (tz >= 0.5 ? up : 0);
+    *u_m = u[nearest];
+    *act = actuator[nearest];
+    return true;
+  }
+};
 
 Eigen::Vector3d track_from_vehicle(const Eigen::Vector3d& p, double kappa) {
   if (std::abs(kappa) < kStraight) return p;
@@ -90,17 +119,57 @@ std::optional<std::string> retraction_problem(const std::array<int32_t, 4>& r, s
 }
 
 SweptEnvelope::SweptEnvelope(EnvelopeConfig config) : config_(std::move(config)), working_(config_), reported_(config_) {
-  const auto boxes = boxes_of(working_.posed());
-  lo_ = boxes.front().first;
-  hi_ = boxes.front().second;
-  for (const auto& [lo, hi] : boxes) {
+  boxes_ = boxes_of(working_.posed());
+  lo_ = boxes_.front().first;
+  hi_ = boxes_.front().second;
+  for (const auto& [lo, hi] : boxes_) {
     lo_ = lo_.cwiseMin(lo);
     hi_ = hi_.cwiseMax(hi);
   }
-  for (const auto& c : working_.posed()) centroids_.push_back(polygon_centroid(c));
+  for (const auto& c : working_.posed()) {
+    frames_.emplace_back(c, kCornerRadius_m);
+    perimeter_m_.push_back(frames_.back().perimeter_m());
+  }
+  // The grid: every node's exact distance, once.
+  grid_ = std::make_unique<Grid>();
+  Grid& g = *grid_;
+  g.y0 = lo_.x() - kGridMargin_m;
+  g.z0 = lo_.y() - kGridMargin_m;
+  g.ny = static_cast<int>(std::ceil((hi_.x() - lo_.x() + 2 * kGridMargin_m) / kGridStep_m)) + 2;
+  g.nz = static_cast<int>(std::ceil((hi_.y() - lo_.y() + 2 * kGridMargin_m) / kGridStep_m)) + 2;
+  const size_t n = static_cast<size_t>(g.ny) * static_cast<size_t>(g.nz);
+  g.distance.resize(n);
+  g.u.resize(n);
+  g.actuator.resize(n);
+  for (int j = 0; j < g.nz; ++j) {
+    for (int i = 0; i < g.ny; ++i) {
+      const Exact e = exact({g.y0 + i * kGridStep_m, g.z0 + j * kGridStep_m});
+      const size_t k = static_cast<size_t>(j) * static_cast<size_t>(g.ny) + static_cast<size_t>(i);
+      g.distance[k] = static_cast<float>(e.distance_m);
+      g.u[k] = static_cast<float>(e.u_m);
+      g.actuator[k] = static_cast<int8_t>(e.actuator);
+    }
+  }
+  g.build_coarse();
+}
+
+SweptEnvelope::~SweptEnvelope() = default;
+SweptEnvelope::SweptEnvelope(SweptEnvelope&&) noexcept = default;
+
+SweptEnvelope::Exact SweptEnvelope::exact(const Eigen::Vector2d& yz) const {
+  Exact best{std::numeric_limits<double>::infinity(), 0, -1};
+  for (size_t i = 0; i < frames_.size(); ++i) {
+    // The box distance bounds the distance to the contour from below.
+    if (box_distance(boxes_[i].first, boxes_[i].second, yz) >= best.distance_m) continue;
+    const auto c = frames_[i].at(yz);
+    if (c.signed_distance_m < best.distance_m) best = {c.signed_distance_m, c.u_m, static_cast<int>(i)};
+  }
+  return best;
 }
 
 void SweptEnvelope::set_reported_retraction_mm(const std::array<int32_t, 4>& r) { reported_.set_retraction_mm(r); }
+
+double SweptEnvelope::clearance_now_m(double y_m, double z_m) const { return reported_.clearance({y_m, z_m}).plain_m; }
 
 SweptEnvelope::PointClearance SweptEnvelope::classify(const Eigen::Vector3d& p, double kappa) const {
   const Eigen::Vector3d t = track_from_vehicle(p, kappa);
@@ -110,23 +179,22 @@ SweptEnvelope::PointClearance SweptEnvelope::classify(const Eigen::Vector3d& p, 
 }
 
 SweepCounters SweptEnvelope::sweep(std::span<const densify::DensePoint> map, const PathPrediction& path, double watch_m,
-                                   std::vector<ZonePoint>& out) const {
+                                   double exact_below_m, std::vector<ZonePoint>& out) const {
   SweepCounters n;
   n.points = static_cast<int64_t>(map.size());
   const double kappa = std::abs(path.curvature_per_m) < kStraight ? 0.0 : path.curvature_per_m;
   const bool forward = path.direction >= 0, reverse = path.direction <= 0;
-  // Zone in s; x differs from s by at most |kappa| |x| |y| (+ higher orders) near the path: a
-  // generous slack keeps the cheap x test conservative, the exact test follows.
+  const bool use_grid = watch_m <= kGridMargin_m - 2 * kGridStep_m;
+  // Zone in s; x differs from s by about |kappa x y| near the path: a generous slack keeps the cheap
+  // x test conservative, the exact test follows.
   const double front_lo = config_.arm_front_x_m + config_.zone_near_m, front_hi = config_.arm_front_x_m + config_.zone_far_m;
   const double rear_hi = config_.arm_rear_x_m - config_.zone_near_m, rear_lo = config_.arm_rear_x_m - config_.zone_far_m;
   const double y_extent = std::max(std::abs(lo_.x()), std::abs(hi_.x())) + watch_m + 1.0;
-  const double slack_x = 0.05 + std::abs(kappa) * (config_.zone_far_m + 2.0) * y_extent * 1.5;
-  const double z_lo = lo_.y() - watch_m, z_hi = hi_.y() + watch_m;
-  const double y_lo = lo_.x() - watch_m, y_hi = hi_.x() + watch_m;
   const double x_far = config_.zone_far_m + std::max(std::abs(config_.arm_front_x_m), std::abs(config_.arm_rear_x_m)) + 2.0;
-  const double slack_y = 0.05 + kappa * kappa * x_far * x_far * y_extent;  // the parabola's error, bounded
-  const auto work_boxes = boxes_of(working_.posed());
-  const auto now_boxes = boxes_of(reported_.posed());
+  const double slack_x = 0.05 + std::abs(kappa) * x_far * y_extent * 1.5;
+  const double slack_y = kappa == 0.0 ? 0.0 : 0.05 + kappa * kappa * x_far * x_far * y_extent;  // the parabola's error
+  const double z_lo = lo_.y() - watch_m, z_hi = hi_.y() + watch_m;
+  const double y_lo = lo_.x() - watch_m - slack_y, y_hi = hi_.x() + watch_m + slack_y;
 
   for (size_t i = 0; i < map.size(); ++i) {
     const Eigen::Vector3f& pf = map[i].xyz_m;
@@ -140,9 +208,13 @@ SweepCounters SweptEnvelope::sweep(std::span<const densify::DensePoint> map, con
     const bool maybe_rear = reverse && x < rear_hi + slack_x && x > rear_lo - slack_x;
     if (!maybe_front && !maybe_rear) continue;
     const double y_path = y - 0.5 * kappa * x * x;  // lateral offset from the curving path, 2nd order
-    if (y_path < y_lo - slack_y || y_path > y_hi + slack_y) continue;
+    if (y_path < y_lo || y_path > y_hi) continue;
+    // On a curve a cheap look at the approximate cross-section position first: most points are far.
+    double d = 0, u = 0;
+    int act = -1;
+    if (use_grid && grid_->coarse_bound(y_path, z) - kGridError_m - slack_y > watch_m) continue;
 
-    const Eigen::Vector3d t = track_from_vehicle({x, y, z}, kappa);
+    const Eigen::Vector3d t = kappa == 0.0 ? Eigen::Vector3d(x, y, z) : track_from_vehicle({x, y, z}, kappa);
     int8_t dir = 0;
     double ahead = 0;
     if (forward && t.x() >= front_lo && t.x() <= front_hi) {
@@ -156,14 +228,31 @@ SweepCounters SweptEnvelope::sweep(std::span<const densify::DensePoint> map, con
     }
     ++n.ahead;
     const Eigen::Vector2d yz(t.y(), t.z());
-    if (box_distance(lo_, hi_, yz) > watch_m) continue;
-    const Nearest w = nearest(working_.posed(), work_boxes, yz);
-    if (w.distance_m > watch_m) continue;
+    bool is_exact = false;
+    if (use_grid) {
+      if (!grid_->lookup(t.y(), t.z(), &d, &u, &act)) continue;  // beyond the grid: beyond any watch distance
+      if (d - kGridError_m > watch_m) continue;
+      if (d - kGridError_m < exact_below_m) {
+        const Exact e = exact(yz);
+        d = e.distance_m;
+        u = e.u_m;
+        act = e.actuator;
+        is_exact = true;
+      }
+    } else {
+      if (box_distance(lo_, hi_, yz) > watch_m) continue;
+      const Exact e = exact(yz);
+      d = e.distance_m;
+      u = e.u_m;
+      act = e.actuator;
+      is_exact = true;
+    }
+    if (d > watch_m) continue;
     ++n.watched;
-    const Nearest now = nearest(reported_.posed(), now_boxes, yz);
-    out.push_back({static_cast<uint32_t>(i), dir, static_cast<int8_t>(w.actuator), map[i].frame_slot,
-                   static_cast<float>(t.x()), static_cast<float>(ahead), static_cast<float>(t.y()),
-                   static_cast<float>(t.z()), static_cast<float>(w.distance_m), static_cast<float>(now.distance_m)});
+    n.exact += is_exact;
+    out.push_back({static_cast<uint32_t>(i), dir, static_cast<int8_t>(act), map[i].frame_slot, is_exact,
+                   static_cast<float>(t.x()), static_cast<float>(ahead), static_cast<float>(t.y()), static_cast<float>(t.z()),
+                   static_cast<float>(d), static_cast<float>(u)});
   }
   return n;
 }

@@ -6,6 +6,10 @@
 //
 // Two poses of the same contours are kept: the working position (retraction 0), from which the
 // avoidance is computed (absolute, idempotent), and the arm's reported pose (what it clears now).
+// Speed: a dense map has 240,000 points and tens of thousands lie near the envelope (the lining the
+// antennas run along). A grid of the working envelope's signed distance and contour coordinate (1 cm
+// nodes, built once) rejects and places them in a few nanoseconds each; only points that may be
+// candidates (nearer than the band) get the exact distance.
 // The inflated envelope is the plain one grown by the margin (Minkowski sum with a disc): its signed
 // distance is exactly the plain one minus the margin, so it is never built as a polygon. Pure.
 #pragma once
@@ -13,6 +17,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <memory>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -21,6 +26,7 @@
 
 #include "host/densify/dense_window.hpp"
 #include "host/envelope/arm_envelope.hpp"
+#include "host/envelope/contour.hpp"
 
 namespace tg::envelope {
 
@@ -44,11 +50,13 @@ struct ZonePoint {
   int8_t direction;         // +1: ahead of end A, -1: ahead of end B
   int8_t actuator;          // nearest actuator at the working position (arm_state index)
   uint8_t frame_slot;       // dense map frame (0 = newest)
+  bool exact;               // clearance_m computed exactly (every point nearer than exact_below_m is)
   float s_m;                // along the path from the vehicle origin, signed (track coordinates)
   float ahead_m;            // along the path from the leading face
   float y_m, z_m;           // cross-section position on the path
-  float clearance_m;        // signed distance to the plain envelope at the working position (< 0 inside)
-  float clearance_now_m;    // the same at the arm's reported pose
+  float clearance_m;        // signed distance to the plain envelope at the working position (< 0 inside);
+                            // farther than exact_below_m: interpolated from the distance grid (< 1 mm off)
+  float u_m;                // along the nearest contour's offset curve (ContourFrame), for the lining cells
 };
 
 struct SweepCounters {
@@ -56,19 +64,26 @@ struct SweepCounters {
   int64_t non_finite = 0;   // NaN / inf coordinates: the map cannot be trusted
   int64_t ahead = 0;        // within the zone ahead of a leading face
   int64_t watched = 0;      // of those, within watch distance of the envelope
+  int64_t exact = 0;        // of those, with exact clearance
 };
 
 class SweptEnvelope {
  public:
   explicit SweptEnvelope(EnvelopeConfig config);
+  ~SweptEnvelope();
+  SweptEnvelope(const SweptEnvelope&) = delete;
+  SweptEnvelope& operator=(const SweptEnvelope&) = delete;
+  SweptEnvelope(SweptEnvelope&&) noexcept;
+
   // Poses the "now" contours at the arm's reported retraction (checked by retraction_problem first).
   void set_reported_retraction_mm(const std::array<int32_t, 4>& retraction_mm);
   // Every dense-map point within watch_m of the working-position envelope (plain contour) inside the
-  // zone ahead, appended to out in dense-map order.
+  // zone ahead, appended to out in dense-map order. Points nearer than exact_below_m get the exact
+  // signed distance; the others (which only feed the lining model) the grid's.
   SweepCounters sweep(std::span<const densify::DensePoint> map, const PathPrediction& path, double watch_m,
-                      std::vector<ZonePoint>& out) const;
+                      double exact_below_m, std::vector<ZonePoint>& out) const;
 
-  // One point (vehicle frame): the same computation as sweep, for tests and features.
+  // One point (vehicle frame), exactly: for tests and features.
   struct PointClearance {
     double s_m, y_m, z_m;
     double clearance_m;      // working position, plain
@@ -76,20 +91,43 @@ class SweptEnvelope {
     int actuator;
   };
   PointClearance classify(const Eigen::Vector3d& p_m, double curvature_per_m) const;
+  // Clearance of a cross-section point (track y, z) at the reported pose, exactly.
+  double clearance_now_m(double y_m, double z_m) const;
+  // The exact signed distance, contour coordinate and nearest actuator of a cross-section point at the
+  // working position (what the grid approximates).
+  struct Exact {
+    double distance_m;
+    double u_m;
+    int actuator;
+  };
+  Exact exact(const Eigen::Vector2d& yz) const;
+  // How far a grid clearance can be from the exact one (bilinear interpolation of a 1-Lipschitz field).
+  static constexpr double kGridStep_m = 0.01;
+  static constexpr double kGridError_m = kGridStep_m * 0.7072;
 
   double margin_m() const { return config_.margin_m; }
   const EnvelopeConfig& config() const { return config_; }
   const ArmEnvelope& working() const { return working_; }
   const ArmEnvelope& reported() const { return reported_; }
-  // Centroid (y, z) of each actuator's working contour.
-  const std::vector<Eigen::Vector2d>& centroids() const { return centroids_; }
+  // Length of each actuator's contour coordinate u (ContourFrame::perimeter_m).
+  double perimeter_m(int actuator) const { return perimeter_m_[static_cast<size_t>(actuator)]; }
+  // The corner radius of the contour coordinate (see ContourFrame): 10 cm of u is 11 degrees there.
+  static constexpr double kCornerRadius_m = 0.5;
+  // The distance grid covers the contours' bounding box grown by this much; farther watch distances
+  // fall back to exact distances for every point.
+  static constexpr double kGridMargin_m = 0.45;
 
  private:
+  struct Grid;
+
   EnvelopeConfig config_;
   ArmEnvelope working_;   // retraction 0
   ArmEnvelope reported_;  // at the reported retraction
+  std::vector<ContourFrame> frames_;  // working contours
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_;  // their bounding boxes
+  std::vector<double> perimeter_m_;
   Eigen::Vector2d lo_, hi_;  // bounding box (y, z) of the working contours
-  std::vector<Eigen::Vector2d> centroids_;
+  std::unique_ptr<Grid> grid_;
 };
 
 }  // namespace tg::envelope

@@ -90,8 +90,8 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
       const auto& z = ctx.zone[cand.zone_index];
       const Eigen::Vector3d p = ctx.map[z.index].xyz_m.cast<double>();
       xyz.push_back(p);
-      clearance.push_back(z.clearance_m);
-      clearance_now.push_back(z.clearance_now_m);
+      clearance.push_back(cand.clearance_m);
+      clearance_now.push_back(ctx.envelope->clearance_now_m(z.y_m, z.z_m));
       proud.push_back(cand.proud_m);
       lining.push_back(cand.lining_clearance_m);
       sigma.push_back(cand.lining_sigma_m);
@@ -104,11 +104,11 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
       ss += z.s_m;
       sum_s += z.s_m;
       sum_s2 += static_cast<double>(z.s_m) * z.s_m;
-      const double height_here = cand.lining_clearance_m - z.clearance_m;
+      const double height_here = cand.lining_clearance_m - cand.clearance_m;
       sum_h += height_here;
       sum_sh += z.s_m * height_here;
       dir_sum += z.direction;
-      ++per_actuator[static_cast<size_t>(std::clamp<int>(z.actuator, 0, 3))];
+      ++per_actuator[static_cast<size_t>(std::clamp<int>(cand.actuator, 0, 3))];
     }
     const double n = static_cast<double>(members.size());
     o.direction = static_cast<int8_t>(dir_sum >= 0 ? 1 : -1);

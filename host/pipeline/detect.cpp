@@ -13,7 +13,8 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
 
   // 1. Envelope: the points of the zone ahead near the swept envelope, with their clearances.
   ws.zone.clear();
-  d.sweep = env.sweep(map, path, watch_m, ws.zone);
+  // Exact distances are left to the filter, for the few points that may be candidates.
+  d.sweep = env.sweep(map, path, watch_m, 0.0, ws.zone);
   if (d.sweep.non_finite > 0) {
     // A map with NaNs comes from a broken stage upstream: no guess, the caller commands the fail-safe.
     d.problem = "dense map has " + std::to_string(d.sweep.non_finite) + " non-finite point(s)";

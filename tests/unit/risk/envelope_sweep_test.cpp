@@ -84,7 +84,7 @@ TEST(EnvelopeSweep, SweepFollowsTheCurvatureAndTheDirection) {
   EXPECT_GT(p.y(), 0.8);
   std::vector<densify::DensePoint> map{at(p.x(), p.y(), p.z()), at(behind.x(), behind.y(), behind.z()), at(2.0, 0, 7.22)};
   std::vector<ZonePoint> zone;
-  auto n = e.sweep(map, {1, kappa}, 0.1, zone);
+  auto n = e.sweep(map, {1, kappa}, 0.1, 0.1, zone);
   ASSERT_EQ(zone.size(), 1u);
   EXPECT_EQ(zone[0].index, 0u);
   EXPECT_EQ(zone[0].direction, 1);
@@ -93,17 +93,17 @@ TEST(EnvelopeSweep, SweepFollowsTheCurvatureAndTheDirection) {
   EXPECT_EQ(n.watched, 1);
   // Straight sweep: the point is 0.37 m off the antenna.
   zone.clear();
-  e.sweep(map, {1, 0.0}, 0.1, zone);
+  e.sweep(map, {1, 0.0}, 0.1, 0.1, zone);
   EXPECT_TRUE(zone.empty());
   // Travelling the other way: the point behind leads; at standstill both.
   zone.clear();
-  e.sweep(map, {-1, kappa}, 0.1, zone);
+  e.sweep(map, {-1, kappa}, 0.1, 0.1, zone);
   ASSERT_EQ(zone.size(), 1u);
   EXPECT_EQ(zone[0].index, 1u);
   EXPECT_EQ(zone[0].direction, -1);
   EXPECT_NEAR(zone[0].ahead_m, 15.0, 1e-5);
   zone.clear();
-  e.sweep(map, {0, kappa}, 0.1, zone);
+  e.sweep(map, {0, kappa}, 0.1, 0.1, zone);
   EXPECT_EQ(zone.size(), 2u);
 }
 
@@ -112,7 +112,7 @@ TEST(EnvelopeSweep, ZoneLimitsAreAheadOfTheLeadingFace) {
   std::vector<densify::DensePoint> map{at(0.75 + 2.99, 0, 7.21), at(0.75 + 3.01, 0, 7.21), at(0.75 + 19.99, 0, 7.21),
                                        at(0.75 + 20.01, 0, 7.21)};
   std::vector<ZonePoint> zone;
-  e.sweep(map, {1, 0}, 0.1, zone);
+  e.sweep(map, {1, 0}, 0.1, 0.1, zone);
   ASSERT_EQ(zone.size(), 2u);
   EXPECT_EQ(zone[0].index, 1u);
   EXPECT_EQ(zone[1].index, 2u);
@@ -122,7 +122,7 @@ TEST(EnvelopeSweep, NonFinitePointsAreCountedNotUsed) {
   SweptEnvelope e(square_antenna());
   std::vector<densify::DensePoint> map{at(10, 0, 7.21), at(NAN, 0, 7.21), at(10, INFINITY, 7.21)};
   std::vector<ZonePoint> zone;
-  const auto n = e.sweep(map, {1, 0}, 0.1, zone);
+  const auto n = e.sweep(map, {1, 0}, 0.1, 0.1, zone);
   EXPECT_EQ(n.non_finite, 2);
   EXPECT_EQ(zone.size(), 1u);
 }

@@ -1,0 +1,21 @@
+# Risk-detection benchmark (issue 5): envelope + filter + clustering + features vs PCL's
+# EuclideanClusterExtraction + MomentOfInertiaEstimation. `tg-bench-risk` is the one command; it is not
+# part of ctest (a bounded smoke run is: tg_bench_risk_smoke).
+find_package(PCL 1.10 QUIET COMPONENTS common search segmentation features)
+if(NOT PCL_FOUND)
+  message(STATUS "PCL not found: the risk benchmark is not built")
+  return()
+endif()
+
+# PCL stays in this one translation unit.
+add_library(tg_bench_pcl_cluster STATIC pcl_baseline.cpp)
+target_include_directories(tg_bench_pcl_cluster PUBLIC "${CMAKE_SOURCE_DIR}" PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(tg_bench_pcl_cluster PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(tg_bench_pcl_cluster PUBLIC Eigen3::Eigen PRIVATE ${PCL_LIBRARIES})
+
+add_executable(tg-bench-risk bench_risk.cpp)
+target_link_libraries(tg-bench-risk PRIVATE tg_bench_pcl_cluster tg_risk_synthetic tg_host_core
+  nlohmann_json::nlohmann_json CLI11::CLI11 tg_build_flags)
+
+add_test(NAME tg_bench_risk_smoke COMMAND tg-bench-risk --smoke)
+set_tests_properties(tg_bench_risk_smoke PROPERTIES LABELS "bench;smoke" TIMEOUT 120)
