@@ -5,9 +5,11 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -47,7 +49,14 @@ class Bus {
     sub->decode_and_call = [h = std::move(handler)](const lcm::ReceiveBuffer* rb, const std::string& ch,
                                                     int64_t recv_ns) {
       Msg msg;
-      const int used = msg.decode(rb->data, 0, rb->data_size);
+      int used = -1;
+      try {
+        used = msg.decode(rb->data, 0, rb->data_size);
+      } catch (const std::exception&) {
+        // LCM 1.3.1's generated decoders throw (std::length_error) on a string length of 0 or less
+        // (found by tests/fuzz/fuzz_lcm): a malformed message, not a reason to terminate.
+        return false;
+      }
       if (used < 0 || static_cast<uint32_t>(used) != rb->data_size) return false;
       h(ch, msg, recv_ns);
       return true;
