@@ -34,7 +34,8 @@ function(tg_lcm_generate target)
   add_custom_command(
     OUTPUT ${headers}
     COMMAND ${LCM_GEN} --cpp --cpp-hpath "${cpp_dir}" ${lcm_paths}
-    DEPENDS ${lcm_paths}
+    COMMAND ${CMAKE_COMMAND} -DDIR=${cpp_dir} -P "${CMAKE_SOURCE_DIR}/cmake/TgLcmHarden.cmake"
+    DEPENDS ${lcm_paths} "${CMAKE_SOURCE_DIR}/cmake/TgLcmHarden.cmake"
     COMMENT "lcm-gen C++ headers for ${target}"
     VERBATIM)
   add_custom_target(${target}_cpp_gen DEPENDS ${headers})
