@@ -12,11 +12,22 @@ int downscale_factor(int width_px, int max_width_px) {
 }
 
 std::optional<EncodedImage> encode_frame(const CameraFrame& frame, const EncoderConfig& config, std::string* why) {
-  auto img = to_image(frame, why);
-  if (!img) return std::nullopt;
   EncodedImage out;
-  out.downscale = downscale_factor(img->width_px, config.max_width_px);
-  const Image small = downscale(*img, out.downscale);
+  out.downscale = downscale_factor(frame.width_px, config.max_width_px);
+  Image small;
+  if (frame.format == PixelFormat::kBayerRg8 && out.downscale >= 2 &&
+      frame.data.size() == raw_frame_bytes(frame.format, frame.width_px, frame.height_px)) {
+    // Demosaic by 2x2 binning straight to half size (a full-size demosaic of 5 MP costs ~4x more),
+    // then average what is left of the factor (an odd factor rounds down to the even one below).
+    const int rest = std::max(1, out.downscale / 2);
+    out.downscale = 2 * rest;
+    small = downscale(bayer_rg8_to_rgb_half(frame.data, frame.width_px, frame.height_px), rest);
+  } else {
+    auto img = to_image(frame, why);
+    if (!img) return std::nullopt;
+    out.downscale = downscale_factor(img->width_px, config.max_width_px);
+    small = downscale(*img, out.downscale);
+  }
   if (small.width_px == 0 || small.height_px == 0) {
     if (why) *why = "image too small to downscale";
     return std::nullopt;

@@ -134,6 +134,25 @@ std::optional<Image> to_image(const CameraFrame& f, std::string* why) {
   return img;
 }
 
+Image bayer_rg8_to_rgb_half(std::span<const uint8_t> raw, int w, int h) {
+  Image out;
+  out.channels = 3;
+  out.width_px = w / 2;
+  out.height_px = h / 2;
+  out.pixels.resize(static_cast<size_t>(out.width_px) * static_cast<size_t>(out.height_px) * 3);
+  for (int y = 0; y < out.height_px; ++y) {
+    const uint8_t* even = &raw[static_cast<size_t>(2 * y) * static_cast<size_t>(w)];
+    const uint8_t* odd = even + w;
+    uint8_t* o = &out.pixels[static_cast<size_t>(y) * static_cast<size_t>(out.width_px) * 3];
+    for (int x = 0; x < out.width_px; ++x, o += 3) {
+      o[0] = even[2 * x];
+      o[1] = static_cast<uint8_t>((even[2 * x + 1] + odd[2 * x] + 1) / 2);
+      o[2] = odd[2 * x + 1];
+    }
+  }
+  return out;
+}
+
 Image downscale(const Image& in, int factor) {
   if (factor <= 1) return in;
   Image out;

@@ -29,6 +29,9 @@ std::optional<Image> to_image(const CameraFrame& frame, std::string* why = nullp
 void yuyv_to_rgb(std::span<const uint8_t> yuyv, int width_px, int height_px, uint8_t* rgb);
 // Bayer RGGB to RGB, bilinear (edges replicate).
 void bayer_rg8_to_rgb(std::span<const uint8_t> raw, int width_px, int height_px, uint8_t* rgb);
+// Bayer RGGB to RGB at half the size: each 2x2 cell becomes one pixel (R, mean of the two G, B).
+// Four times fewer pixels and no interpolation: what the head does when it downscales anyway.
+Image bayer_rg8_to_rgb_half(std::span<const uint8_t> raw, int width_px, int height_px);
 // Averages factor x factor blocks (a factor of 1 copies); the size is rounded down.
 Image downscale(const Image& in, int factor);
 

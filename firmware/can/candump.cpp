@@ -28,12 +28,14 @@ std::optional<CanFrame> parse_candump_line(std::string_view line, std::string* i
   // Seconds and microseconds, parsed by hand: strtod would lose nanosecond precision at 1e9 s.
   const std::string_view stamp = line.substr(1, close - 1);
   const size_t dot = stamp.find('.');
-  if (dot == std::string_view::npos || dot == 0 || dot > 12) return fail("timestamp is not seconds.fraction");
+  // At most 10 digits of seconds (until the year 2286): more would overflow the ns count.
+  if (dot == std::string_view::npos || dot == 0 || dot > 10) return fail("timestamp is not seconds.fraction (at most 10 digits of seconds)");
   int64_t sec = 0, frac = 0;
   for (char c : stamp.substr(0, dot)) {
     if (c < '0' || c > '9') return fail("timestamp is not a number");
     sec = sec * 10 + (c - '0');
   }
+  if (sec > 9'000'000'000) return fail("timestamp beyond the year 2255");
   const std::string_view f = stamp.substr(dot + 1);
   if (f.empty() || f.size() > 9) return fail("timestamp fraction of 1-9 digits expected");
   for (char c : f) {

@@ -159,3 +159,29 @@ TEST(V4l2Time, BufferStampsMapFromMonotonicToPtp) {
 
 }  // namespace
 }  // namespace tg::camera
+
+namespace tg::camera {
+namespace {
+
+TEST(CameraConversions, BayerHalfSizeBinsEachCell) {
+  // One RGGB cell: R 200, G 100 and 50, B 10.
+  const std::vector<uint8_t> raw = {200, 100, 50, 10};
+  const Image img = bayer_rg8_to_rgb_half(raw, 2, 2);
+  ASSERT_EQ(img.width_px, 1);
+  EXPECT_EQ(img.pixels[0], 200);
+  EXPECT_EQ(img.pixels[1], 75);
+  EXPECT_EQ(img.pixels[2], 10);
+  // encode_frame takes this path when it downscales a Bayer frame; the calibration follows.
+  CameraFrame f;
+  f.width_px = 2448;
+  f.height_px = 2048;
+  f.format = PixelFormat::kBayerRg8;
+  f.data.assign(static_cast<size_t>(f.width_px * f.height_px), 128);
+  const auto enc = encode_frame(f, EncoderConfig{80, 1280});
+  ASSERT_TRUE(enc);
+  EXPECT_EQ(enc->downscale, 2);
+  EXPECT_EQ(enc->width_px, 1224);
+}
+
+}  // namespace
+}  // namespace tg::camera

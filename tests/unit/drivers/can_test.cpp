@@ -48,7 +48,7 @@ TEST(Candump, DamagedLinesAreRejectedWithAReason) {
   std::string why;
   for (const char* bad : {"", "garbage", "(1.0 can0 123#00", "(x.0) can0 123#00", "(1.0) can0", "(1.0) can0 12#00",
                           "(1.0) can0 800#00", "(1.0) can0 123#0G", "(1.0) can0 123#000", "(1.0) can0 123#000000000000000000",
-                          "(1.0) can0 5FFFFFFF#00", "(1.0123456789) can0 123#00"}) {
+                          "(1.0) can0 5FFFFFFF#00", "(1.0123456789) can0 123#00", "(11700000000.0) can0 123#00"}) {
     EXPECT_FALSE(parse_candump_line(bad, nullptr, &why)) << bad;
     EXPECT_FALSE(why.empty()) << bad;
   }
