@@ -34,6 +34,14 @@ HostConfig parse_host_config(config::Node& root) {
   auto env = root.map("envelope");
   c.pipeline.envelope = envelope::parse_envelope_config(env);
   if (auto d = root.optional_map("decision")) c.pipeline.decision = decision::parse_decision_config(*d);
+  if (auto f = root.optional_map("spatial_filter")) c.pipeline.detection.filter = cluster::parse_filter_config(*f);
+  if (auto k = root.optional_map("cluster")) c.pipeline.detection.cluster = cluster::parse_cluster_config(*k);
+  if (auto f = root.optional_map("features")) c.pipeline.detection.features = features::parse_feature_config(*f);
+  if (auto t = root.optional_map("tracking")) c.pipeline.tracking = tracking::parse_tracker_config(*t);
+  if (auto t = root.optional_map("track")) {
+    c.pipeline.track_curvature_per_m = t->number("curvature_per_m", {-0.1, 0.1, "1/m"}, 0.0);
+    t->finish();
+  }
   if (auto s = root.optional_map("safety")) c.safety = safety::parse_safety_config(*s);
   if (auto m = root.optional_map("modbus")) {
     c.modbus_enabled = m->boolean("enabled", true);

@@ -20,6 +20,7 @@
 #include "common/heartbeat.hpp"
 #include "common/process.hpp"
 #include "host/app/host_config.hpp"
+#include "host/decision/decision_log.hpp"
 #include "host/ego_motion/ego_motion_message.hpp"
 #include "host/ingest/frame_assembler.hpp"
 #include "host/ingest/odometry_buffer.hpp"
@@ -44,6 +45,8 @@ struct Summary {
   std::map<std::string, int64_t> failsafe_reasons;  // first text of each episode
   std::map<std::string, int64_t> ego_status;        // cycles per ego-motion status
   int32_t max_retraction_mm[4] = {0, 0, 0, 0};
+  int64_t bad_input_cycles = 0;                     // arm state out of range, dense map with NaNs
+  int64_t max_track_id = 0;                         // obstacles tracked over the run
 };
 
 int run_host(int argc, char** argv) {
@@ -78,6 +81,8 @@ int run_host(int argc, char** argv) {
     link->start();
   }
   Summary summary;
+  std::unique_ptr<decision::DecisionLog> decision_log;
+  if (!cfg.pipeline.decision.log_path.empty()) decision_log = std::make_unique<decision::DecisionLog>(cfg.pipeline.decision.log_path);
   std::map<std::string, ingest::AssembledFrame> latest;
   std::vector<ingest::AssembledFrame> ready;
 
@@ -142,6 +147,12 @@ int run_host(int argc, char** argv) {
       const int64_t process_start_ns = clock::monotonic_ns();
       last_cycle = pipe.process(in);
       const double process_ms = static_cast<double>(clock::monotonic_ns() - process_start_ns) * 1e-6;
+      // Input the pipeline could not trust: no guess, the fail-safe (held for a head timeout).
+      if (!last_cycle.problem.empty()) {
+        if (summary.bad_input_cycles++ == 0) spdlog::warn("bad input: {} (first time)", last_cycle.problem);
+        monitor.bad_input(last_cycle.problem, now);
+        verdict = monitor.evaluate(now);
+      }
       ++cycle;
       ++summary.cycles;
       if (!last_cycle.obstacles.empty()) ++summary.cycles_with_obstacles;
@@ -162,6 +173,12 @@ int run_host(int argc, char** argv) {
       risk.failsafe_reason = verdict.text;
       bus.publish(channel::kRisk, risk);
       if (link) link->set_command(output::to_host_command(last_cycle, ++sequence, verdict.reasons), now);
+      for (const auto& o : last_cycle.obstacles) summary.max_track_id = std::max<int64_t>(summary.max_track_id, o.track_id);
+      if (decision_log) {
+        decision_log->write({in.time_ns, cycle, verdict.failsafe() ? "failsafe: " + verdict.text : std::string("ok"), in.motion,
+                             last_cycle.curvature_per_m, in.retraction_mm, last_cycle.map_points, last_cycle.margin_m,
+                             &last_cycle.obstacles, &last_cycle.command});
+      }
       // Every change of the command goes into the log with what caused it.
       if (last_cycle.command.retraction_mm != last_logged_retraction) {
         const auto& r = last_cycle.command.retraction_mm;
@@ -266,6 +283,9 @@ int run_host(int argc, char** argv) {
     j["failsafe_episodes"] = summary.failsafe_episodes;
     j["failsafe_reasons"] = summary.failsafe_reasons;
     j["ego_motion_status"] = summary.ego_status;
+    j["bad_input_cycles"] = summary.bad_input_cycles;
+    j["obstacle_tracks"] = summary.max_track_id;
+    j["decision_log_lines"] = decision_log ? decision_log->lines() : 0;
     j["lcm_malformed"] = bus.malformed_total();
     j["unknown_head_chunks"] = summary.unknown_head_chunks;
     j["odometry_rejected"] = summary.odometry_rejected;

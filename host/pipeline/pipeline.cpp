@@ -1,61 +1,14 @@
 #include "host/pipeline/pipeline.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace tg::pipeline {
-namespace {
-
-struct Candidate {
-  Eigen::Vector3d p_m;     // vehicle frame at the cycle time
-  double clearance_m;      // to the envelope at the working position
-  double clearance_now_m;  // to the envelope at the current pose
-  int actuator;
-};
-
-// The k-th smallest value, not the smallest: one noisy point must not set the command.
-double robust_min(std::vector<double>& v, int rank) {
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(std::max(0, rank)));
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-  return v[k];
-}
-
-// Groups one actuator's candidate points into obstacles separated by along-track gaps.
-void group(std::vector<Candidate>& c, double gap_m, int robust_rank, const envelope::ArmEnvelope& env, const decision::Motion& motion,
-           int direction, std::vector<features::Obstacle>& out) {
-  std::sort(c.begin(), c.end(), [](const Candidate& a, const Candidate& b) { return a.p_m.x() < b.p_m.x(); });
-  size_t start = 0;
-  for (size_t i = 1; i <= c.size(); ++i) {
-    if (i < c.size() && c[i].p_m.x() - c[i - 1].p_m.x() <= gap_m) continue;
-    features::Obstacle o;
-    o.actuator = c[start].actuator;
-    o.points = static_cast<int>(i - start);
-    o.min_m = o.max_m = c[start].p_m;
-    std::vector<double> working, now;
-    for (size_t k = start; k < i; ++k) {
-      o.centroid_m += c[k].p_m;
-      o.min_m = o.min_m.cwiseMin(c[k].p_m);
-      o.max_m = o.max_m.cwiseMax(c[k].p_m);
-      working.push_back(c[k].clearance_m);
-      now.push_back(c[k].clearance_now_m);
-    }
-    o.clearance_m = robust_min(working, robust_rank);
-    o.clearance_now_m = robust_min(now, robust_rank);
-    o.centroid_m /= o.points;
-    o.distance_ahead_m = direction > 0 ? env.distance_ahead_m(o.min_m.x(), 1) : env.distance_ahead_m(o.max_m.x(), -1);
-    o.chainage_near_m = motion.chainage_m + o.min_m.x();
-    o.chainage_far_m = motion.chainage_m + o.max_m.x();
-    out.push_back(o);
-    start = i;
-  }
-}
-
-}  // namespace
-
 Pipeline::Pipeline(PipelineConfig config)
     : config_(std::move(config)),
       envelope_(config_.envelope),
-      working_envelope_(config_.envelope),
+      tracker_(config_.tracking),
       decision_(config_.decision, config_.envelope),
       ego_(config_.ego_motion),
       window_(config_.window) {}
@@ -65,8 +18,6 @@ CycleOutput Pipeline::process(const CycleInput& in) {
   out.time_ns = in.time_ns;
   out.direction = in.motion.valid ? in.motion.direction : 0;
   out.margin_m = config_.envelope.margin_m;
-  envelope_.set_retraction_mm(in.retraction_mm);
-  const auto& env = config_.envelope;
 
   // 1. ROI filter, every head into one scan in the vehicle frame: one ego-motion for all heads.
   ego::Scan scan;
@@ -104,21 +55,34 @@ CycleOutput Pipeline::process(const CycleInput& in) {
   window_.dense_map(ego_.world_from_vehicle(), ego_.time_ns(), dense_);
   out.map_frames = window_.frames();
 
-  // 4. Envelope: the dense map's points seen by the leading end (both ends at standstill).
-  std::vector<std::vector<Candidate>> per_actuator(env.actuators.size());
-  for (const auto& dp : dense_) {
-    if (out.direction != 0 && dp.head_end != out.direction) continue;
-    ++out.map_points;
-    const Eigen::Vector3d p = dp.xyz_m.cast<double>();
-    const int dir = dp.head_end;
-    const double ahead = envelope_.distance_ahead_m(p.x(), dir);
-    if (ahead < env.zone_near_m || ahead > env.zone_far_m) continue;
-    const auto c = working_envelope_.clearance({p.y(), p.z()});
-    if (c.plain_m > env.monitor_band_m) continue;
-    const double now = envelope_.clearance({p.y(), p.z()}).plain_m;
-    per_actuator[static_cast<size_t>(c.actuator)].push_back({p, c.plain_m, now, c.actuator});
+  out.map_points = static_cast<int>(dense_.size());
+
+  // 4. Envelope: posed by the arm's reported state, which must be within the actuators' range.
+  if (auto problem = envelope::retraction_problem(in.retraction_mm, config_.envelope.actuators.size(),
+                                                  config_.decision.max_retraction_mm)) {
+    out.problem = *problem;
+    return out;
   }
-  for (auto& c : per_actuator) group(c, config_.group_gap_m, config_.decision.min_points - 1, envelope_, in.motion, out.direction >= 0 ? 1 : -1, out.obstacles);
+  envelope_.set_reported_retraction_mm(in.retraction_mm);
+  out.curvature_per_m = std::isfinite(in.track_curvature_per_m) ? in.track_curvature_per_m : config_.track_curvature_per_m;
+  // The map is in the vehicle frame of the last accepted scan; its chainage is the odometry's then.
+  const double map_age_s = static_cast<double>(in.time_ns - ego_.time_ns()) * 1e-9;
+  const double map_chainage_m = in.motion.chainage_m - in.motion.direction * in.motion.speed_m_s * map_age_s;
+  // 5-8. Envelope swept along the path ahead (both ends at standstill) -> spatial filter -> clustering
+  // -> features.
+  Detection detection = detect_obstacles(dense_, envelope_, {out.direction, out.curvature_per_m}, map_chainage_m,
+                                         config_.detection, detection_ws_);
+  out.sweep = detection.sweep;
+  out.candidate_points = static_cast<int64_t>(detection.filter.candidates.size());
+  out.clusters = detection.clusters;
+  if (!detection.problem.empty()) {
+    out.problem = detection.problem;
+    return out;
+  }
+  // 9. Tracking: stable ids, 3 s clearance statistics.
+  out.obstacles = std::move(detection.obstacles);
+  tracker_.update(out.obstacles, in.time_ns);
+  // 10. Decision: risk levels, the retraction that restores clearance + margin, held until passed.
   out.command = decision_.update(out.obstacles, in.motion, in.time_ns);
   return out;
 }

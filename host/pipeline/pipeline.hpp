@@ -1,8 +1,8 @@
-// The host pipeline of one cycle, in the order of ARCHITECTURE.md. This first version is deliberately
-// simple (one frame per head, no registration, points grouped per actuator along the track); the
-// densification and risk-detection stages replace its steps one by one behind the same interface.
+// The host pipeline of one cycle, in the order of ARCHITECTURE.md: ROI -> ego-motion -> dense map ->
+// envelope sweep -> spatial filter -> clustering -> features -> tracking -> decision.
 #pragma once
 
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -10,10 +10,12 @@
 #include "host/decision/decision.hpp"
 #include "host/densify/dense_window.hpp"
 #include "host/ego_motion/ego_motion.hpp"
-#include "host/envelope/arm_envelope.hpp"
+#include "host/envelope/sweep.hpp"
 #include "host/features/obstacle.hpp"
 #include "host/ingest/frame_assembler.hpp"
+#include "host/pipeline/detect.hpp"
 #include "host/roi/roi_filter.hpp"
+#include "host/tracking/tracker.hpp"
 
 namespace tg::pipeline {
 
@@ -22,7 +24,9 @@ struct PipelineConfig {
   envelope::EnvelopeConfig envelope;
   decision::DecisionConfig decision;
   std::map<std::string, int> head_end;  // head id -> +1 (end A, looks forward) or -1 (end B)
-  double group_gap_m = 0.3;             // along-track gap that separates two obstacles of one actuator
+  DetectionConfig detection;            // spatial filter, clustering, features
+  tracking::TrackerConfig tracking;
+  double track_curvature_per_m = 0.0;   // the track's curvature when the input gives none (track.curvature_per_m)
   ego::EgoMotionConfig ego_motion;
   densify::WindowConfig window;
 };
@@ -32,6 +36,10 @@ struct CycleInput {
   decision::Motion motion;                            // at time_ns
   std::array<int32_t, 4> retraction_mm{};             // reported by the arm controller
   int64_t time_ns = 0;                                // cycle time: newest frame's end
+  // Curvature of the track at the vehicle (1/m, > 0 curving left towards end A): the envelope is swept
+  // along it. Neither CAN odometry nor the registration gives a trustworthy one today, so it is an
+  // input: the line's alignment (the simulator's, or a survey by chainage); NaN: the configured value.
+  double track_curvature_per_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct CycleOutput {
@@ -44,6 +52,13 @@ struct CycleOutput {
   decision::Command command;
   roi::RoiCounters roi;
   ego::EgoMotionSummary ego;                  // this cycle's ego-motion (published per frame)
+  double curvature_per_m = 0;                 // the envelope was swept along this curvature
+  envelope::SweepCounters sweep;              // risk detection's counts
+  int64_t candidate_points = 0;
+  int clusters = 0;
+  // Why this cycle's input cannot be trusted (arm state out of range, dense map with NaNs): the caller
+  // commands the fail-safe. "" when it can.
+  std::string problem;
 };
 
 class Pipeline {
@@ -56,8 +71,9 @@ class Pipeline {
 
  private:
   PipelineConfig config_;
-  envelope::ArmEnvelope envelope_;          // posed at the arm's reported retraction
-  envelope::ArmEnvelope working_envelope_;  // at the working position: what avoidance is computed from
+  envelope::SweptEnvelope envelope_;  // working position (avoidance) and reported pose (clearance now)
+  DetectionWorkspace detection_ws_;
+  tracking::Tracker tracker_;
   decision::Decision decision_;
   ego::EgoMotion ego_;
   densify::DenseWindow window_;
