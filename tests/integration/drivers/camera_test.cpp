@@ -195,7 +195,9 @@ TEST(HeadCamera, PublishesJpegChunksOfTheGigECamera) {
   const bool enough = test::wait_until([&] {
     bus.handle(20);
     const std::lock_guard lock(m);
-    return images.size() >= 6 && !status.empty() && status.back().frames > 0;
+    // A lost frame while the stream starts makes one report DEGRADED; a steady stream reports OK.
+    return images.size() >= 6 && !status.empty() && status.back().frames > 0 &&
+           status.back().state == tg::device_status::STATE_OK;
   }, 20s);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ASSERT_TRUE(enough) << head.err();
@@ -217,7 +219,7 @@ TEST(HeadCamera, PublishesJpegChunksOfTheGigECamera) {
   EXPECT_DOUBLE_EQ(first[0].distortion[0], 0.1);
   EXPECT_LT(std::llabs(clock::now_ns() - first[0].exposure_start_ns), 30'000'000'000LL);
   EXPECT_EQ(status.back().driver, "aravis");
-  EXPECT_EQ(static_cast<int>(status.back().state), static_cast<int>(tg::device_status::STATE_OK)) << status.back().detail;
+  EXPECT_EQ(status.back().detail, "");
 }
 
 }  // namespace
