@@ -10,7 +10,7 @@ packages=(
   libpcl-dev libeigen3-dev libopencv-dev
   # transports and devices
   liblcm-dev liblcm-bin liblcm-java libjchart2d-java default-jdk-headless
-  libmodbus-dev libaravis-dev aravis-tools libv4l-dev can-utils linuxptp
+  libmodbus-dev libaravis-dev aravis-tools libv4l-dev can-utils linuxptp libjpeg-dev
   # libraries we build on instead of hand-writing
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libsystemd-dev
   # tests and benchmarks
