@@ -11,6 +11,9 @@ namespace tg::channel {
 inline std::string lidar(std::string_view head_id) { return "TG_LIDAR_" + std::string(head_id); }
 inline std::string camera(std::string_view head_id) { return "TG_CAMERA_" + std::string(head_id); }
 inline std::string device(std::string_view head_id) { return "TG_DEVICE_" + std::string(head_id); }
+// tg::arm_state as the arm controller reports it on the vehicle CAN bus, read by the head with the
+// CAN connection (TG_ARM_STATE is tg-host's, from Modbus).
+inline std::string arm_can(std::string_view head_id) { return "TG_ARM_CAN_" + std::string(head_id); }
 // Heartbeat of a process: TG_HEARTBEAT_HOST, TG_HEARTBEAT_HEAD_F1, TG_HEARTBEAT_SUPERVISOR ...
 inline std::string heartbeat(std::string_view process, std::string_view instance = {}) {
   std::string name = "TG_HEARTBEAT_" + std::string(process);

@@ -1,5 +1,5 @@
 # CAN: candump log parsing and odometry decoding (pure), SocketCAN and log replay around them.
-add_library(tg_can STATIC candump.cpp odometry_decoder.cpp)
+add_library(tg_can STATIC candump.cpp odometry_decoder.cpp arm_decoder.cpp)
 target_include_directories(tg_can PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(tg_can PUBLIC tg_lcm_types PRIVATE tg_build_flags)
 

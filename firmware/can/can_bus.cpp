@@ -180,14 +180,17 @@ std::optional<CanFrame> CandumpReplay::read(int timeout_ms) {
   return std::nullopt;
 }
 
-CanOdometrySource::CanOdometrySource(std::string driver, std::unique_ptr<CanBus> bus, OdometryLayout layout)
-    : driver_(std::move(driver)), device_(bus->describe()), bus_(std::move(bus)), decoder_(layout, driver_) {
+CanOdometrySource::CanOdometrySource(std::string driver, std::unique_ptr<CanBus> bus, OdometryLayout layout, ArmLayout arm)
+    : driver_(std::move(driver)), device_(bus->describe()), bus_(std::move(bus)), decoder_(layout, driver_), arm_(arm) {
   thread_ = std::thread([this] {
     while (!stop_) {
       auto f = bus_->read(50);
       const std::lock_guard lock(mutex_);
       bus_counters_ = bus_->counters();
-      if (f) decoder_.add(*f);
+      if (f) {
+        decoder_.add(*f);
+        arm_.add(*f);
+      }
       if (!f && bus_->finished()) break;
     }
   });
@@ -207,6 +210,19 @@ std::optional<tg::odometry> CanOdometrySource::sample(int64_t now_ns) {
   (void)now_ns;
   last_sent_ = m;
   return m;
+}
+
+std::optional<tg::arm_state> CanOdometrySource::arm_sample() {
+  const std::lock_guard lock(mutex_);
+  auto a = arm_.latest();
+  if (!a || (last_arm_sent_ns_ && *last_arm_sent_ns_ == a->timestamp_ns)) return std::nullopt;
+  last_arm_sent_ns_ = a->timestamp_ns;
+  return a;
+}
+
+int64_t CanOdometrySource::arm_implausible() const {
+  const std::lock_guard lock(mutex_);
+  return arm_.implausible();
 }
 
 BusCounters CanOdometrySource::bus_counters() const {

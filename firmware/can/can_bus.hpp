@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "firmware/can/arm_decoder.hpp"
 #include "firmware/can/can_frame.hpp"
 #include "firmware/can/odometry_decoder.hpp"
 #include "firmware/can/odometry_source.hpp"
@@ -83,11 +84,14 @@ class CandumpReplay final : public CanBus {
   BusCounters counters_;
 };
 
-// The "socketcan" and "candump" odometry drivers: a reader thread feeds the decoder; sample()
-// returns the latest odometry (nothing until the first frame, and nothing stale beyond 1 s).
+// The "socketcan" and "candump" odometry drivers: a reader thread feeds the decoders; sample()
+// returns each new odometry sample once (nothing until the first frame), arm_sample() each new arm
+// state when the layout has one.
 class CanOdometrySource final : public OdometrySource {
  public:
-  CanOdometrySource(std::string driver, std::unique_ptr<CanBus> bus, OdometryLayout layout);
+  CanOdometrySource(std::string driver, std::unique_ptr<CanBus> bus, OdometryLayout layout, ArmLayout arm = {});
+  std::optional<tg::arm_state> arm_sample();
+  int64_t arm_implausible() const;
   ~CanOdometrySource() override;
   std::optional<tg::odometry> sample(int64_t now_ns) override;
   std::string driver() const override { return driver_; }
@@ -99,6 +103,8 @@ class CanOdometrySource final : public OdometrySource {
   std::string driver_, device_;
   std::unique_ptr<CanBus> bus_;
   OdometryDecoder decoder_;
+  ArmDecoder arm_;
+  std::optional<int64_t> last_arm_sent_ns_;
   mutable std::mutex mutex_;
   BusCounters bus_counters_;
   std::atomic<bool> stop_{false};

@@ -1,5 +1,6 @@
 #include "firmware/head/driver_config.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "common/config.hpp"
@@ -208,12 +209,38 @@ void parse_can_odometry(config::Node& odom, const std::string& driver, CanOdomet
     y.direction_reverse = static_cast<uint64_t>(d->integer("reverse", {0, 1e15}, 2));
     d->finish();
   }
+  if (auto arm = odom.optional_map("arm")) {
+    c.arm.present = true;
+    auto actuators = arm->list("retraction_mm");
+    if (actuators.empty() || actuators.size() > 4) {
+      throw config::Error(arm->key_path("retraction_mm"), std::to_string(actuators.size()) + " signals", "1 to 4 signals (arm, antennas 1-3)");
+    }
+    for (size_t i = 0; i < actuators.size(); ++i) {
+      c.arm.retraction_mm[i] = parse_signal(actuators[i]);
+      actuators[i].finish();
+    }
+    if (auto s = arm->optional_map("state")) {
+      c.arm.controller_state = parse_signal(*s);
+      s->finish();
+    }
+    if (auto h = arm->optional_map("heartbeat")) {
+      c.arm.heartbeat = parse_signal(*h);
+      h->finish();
+    }
+    c.arm.max_retraction_mm = arm->number("max_retraction_mm", {1, 1e5, "mm"}, c.arm.max_retraction_mm);
+    arm->finish();
+  }
   if (!y.pulses.present && !y.speed.present) {
     throw config::Error(l.key_path("tachometer"), "<missing>", "a tachometer or a speed signal (the train's motion)");
   }
   l.finish();
-  for (const auto* s : {&y.pulses, &y.speed, &y.direction})
-    if (s->present) c.socketcan.ids.emplace_back(s->id, s->extended);
+  std::vector<const can::SignalSpec*> signals{&y.pulses, &y.speed, &y.direction, &c.arm.controller_state, &c.arm.heartbeat};
+  for (const auto& s : c.arm.retraction_mm) signals.push_back(&s);
+  for (const auto* s : signals) {
+    if (!s->present) continue;
+    const std::pair<uint32_t, bool> id{s->id, s->extended};
+    if (std::find(c.socketcan.ids.begin(), c.socketcan.ids.end(), id) == c.socketcan.ids.end()) c.socketcan.ids.push_back(id);
+  }
 }
 
 void resolve_can_paths(CanOdometryConfig& c, const std::string& dir) { c.candump.file = resolve(c.candump.file, dir); }

@@ -88,6 +88,7 @@ struct CanOdometryConfig {
   can::SocketCanConfig socketcan;
   can::CandumpConfig candump;
   can::OdometryLayout layout;
+  can::ArmLayout arm;             // odometry.arm: arm state on the same bus (optional)
 };
 
 // odometry.<driver> (socketcan: {interface, reopen_ms}; candump: {file, pace, timestamps, loop}) and

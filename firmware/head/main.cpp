@@ -186,7 +186,8 @@ int run_head(int argc, char** argv) {
   }
   int64_t camera_problems = 0;
   int64_t can_problems = 0, last_odometry_monotonic_ns = 0;
-  const auto* can_odometry = dynamic_cast<const can::CanOdometrySource*>(odometry.get());
+  auto* can_odometry = dynamic_cast<can::CanOdometrySource*>(odometry.get());
+  const std::string arm_can_channel = channel::arm_can(cfg.head_id);
   std::unique_ptr<timing::PtpMonitor> ptp;
   if (cfg.ptp) ptp = std::make_unique<timing::PtpMonitor>(*cfg.ptp);
   int64_t clock_steps_seen = 0, last_clock_step_monotonic_ns = 0;
@@ -204,6 +205,9 @@ int run_head(int argc, char** argv) {
       if (auto m = odometry->sample(clock::now_ns())) {
         bus.publish(channel::kOdometry, *m);
         last_odometry_monotonic_ns = now;
+      }
+      if (can_odometry) {
+        if (auto a = can_odometry->arm_sample()) bus.publish(arm_can_channel, *a);
       }
       next_odom += odom_period_ns;
       if (next_odom < now) next_odom = now + odom_period_ns;  // fell behind: do not burst

@@ -137,12 +137,12 @@ std::unique_ptr<can::OdometrySource> make_odometry_source(const HeadConfig& c, c
   if (c.odometry.driver == "sim") return std::make_unique<can::SimOdometry>(sim.motion, sim.odometry_errors);
   if (c.odometry.driver == "socketcan") {
     return std::make_unique<can::CanOdometrySource>("socketcan", std::make_unique<can::SocketCanBus>(c.odometry.can.socketcan),
-                                                    c.odometry.can.layout);
+                                                    c.odometry.can.layout, c.odometry.can.arm);
   }
   if (c.odometry.driver == "candump") {
     try {
       return std::make_unique<can::CanOdometrySource>("candump", std::make_unique<can::CandumpReplay>(c.odometry.can.candump),
-                                                      c.odometry.can.layout);
+                                                      c.odometry.can.layout, c.odometry.can.arm);
     } catch (const std::runtime_error& e) {
       throw config::Error("odometry.candump.file", c.odometry.can.candump.file, std::string("a readable candump -L log: ") + e.what());
     }

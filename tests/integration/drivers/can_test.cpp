@@ -3,6 +3,7 @@
 // TG_ODOM with its KIND_CAN device status.
 #include <gtest/gtest.h>
 #include <tg/device_status.hpp>
+#include <tg/arm_state.hpp>
 #include <tg/odometry.hpp>
 
 #include <sys/socket.h>
@@ -57,6 +58,23 @@ TEST(HeadCandump, ReplayedLogBecomesOdometryOnTheBus) {
       f.data[6] = 1;
       f.timestamp_ns = 1'700'000'000'000'000'000 + i * 20'000'000LL;
       log << format_candump_line(f, "can0") << "\n";
+      if (i % 5 == 0) {
+        // Arm controller: 0x281 retraction of the four actuators, int16 in 0.1 mm; 0x282 state + counter.
+        CanFrame a;
+        a.id = 0x281;
+        a.len = 8;
+        const int16_t tenths = static_cast<int16_t>(i * 10);  // the arm retracts 1 mm per frame
+        a.data[0] = static_cast<uint8_t>(tenths);
+        a.data[1] = static_cast<uint8_t>(tenths >> 8);
+        a.timestamp_ns = f.timestamp_ns + 1000;
+        log << format_candump_line(a, "can0") << "\n";
+        CanFrame st;
+        st.id = 0x282;
+        st.len = 3;
+        st.data = {1, static_cast<uint8_t>(i / 5), 0};
+        st.timestamp_ns = f.timestamp_ns + 2000;
+        log << format_candump_line(st, "can0") << "\n";
+      }
     }
   }
   std::ofstream(dir + "/head.yaml") << "head_id: F1\n"
@@ -71,11 +89,22 @@ TEST(HeadCandump, ReplayedLogBecomesOdometryOnTheBus) {
                                        "    pulses_per_m: 100\n"
                                        "    tachometer: {id: 0x181, start_bit: 0, length_bits: 32}\n"
                                        "    speed: {id: 0x181, start_bit: 32, length_bits: 16, scale: 0.001}\n"
-                                       "    direction: {id: 0x181, start_bit: 48, length_bits: 2, forward: 1, reverse: 2}\n";
+                                       "    direction: {id: 0x181, start_bit: 48, length_bits: 2, forward: 1, reverse: 2}\n"
+                                       "  arm:\n"
+                                       "    retraction_mm:\n"
+                                       "      - {id: 0x281, start_bit: 0, length_bits: 16, signed: true, scale: 0.1}\n"
+                                       "      - {id: 0x281, start_bit: 16, length_bits: 16, signed: true, scale: 0.1}\n"
+                                       "    state: {id: 0x282, start_bit: 0, length_bits: 8}\n"
+                                       "    heartbeat: {id: 0x282, start_bit: 8, length_bits: 16}\n";
   Bus bus{std::string(kDefaultLcmUrl)};
   std::mutex m;
   std::vector<tg::odometry> odom;
   std::optional<tg::device_status> can_status;
+  std::vector<tg::arm_state> arm;
+  bus.subscribe<tg::arm_state>("TG_ARM_CAN_F1", [&](const std::string&, const tg::arm_state& a, int64_t) {
+    const std::lock_guard lock(m);
+    arm.push_back(a);
+  });
   bus.subscribe<tg::odometry>("TG_ODOM", [&](const std::string&, const tg::odometry& o, int64_t) {
     const std::lock_guard lock(m);
     odom.push_back(o);
@@ -99,6 +128,10 @@ TEST(HeadCandump, ReplayedLogBecomesOdometryOnTheBus) {
   EXPECT_EQ(can_status->driver, "candump");
   EXPECT_GT(can_status->frames, 0);
   EXPECT_EQ(can_status->malformed, 0);
+  ASSERT_FALSE(arm.empty());
+  EXPECT_EQ(arm.back().retraction_mm[0], 295);  // frame 295: 2950 tenths
+  EXPECT_EQ(static_cast<int>(arm.back().controller_state), static_cast<int>(tg::arm_state::CONTROLLER_MOVING));
+  EXPECT_EQ(arm.back().controller_heartbeat, 59);
 }
 
 }  // namespace

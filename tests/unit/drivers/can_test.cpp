@@ -198,3 +198,49 @@ TEST(SocketCan, WithoutCanInTheKernelTheBusReportsWhy) {
 
 }  // namespace
 }  // namespace tg::can
+
+namespace tg::can {
+namespace {
+
+TEST(ArmDecoderTest, RetractionsStateAndHeartbeatFromTheirSignals) {
+  ArmLayout l;
+  l.present = true;
+  for (int a = 0; a < 4; ++a) l.retraction_mm[static_cast<size_t>(a)] = {0x281, false, 16 * a, 16, true, true, 0.1, 0.0, true};
+  l.controller_state = {0x282, false, 0, 8, true, false, 1.0, 0.0, true};
+  l.heartbeat = {0x282, false, 8, 16, true, false, 1.0, 0.0, true};
+  ArmDecoder d(l);
+  CanFrame f;
+  f.id = 0x281;
+  f.len = 8;
+  const int16_t tenths[4] = {1000, -5, 0, 32767};  // 100 mm, -0.5 mm, 0, 3276.7 mm (beyond 2000: implausible)
+  for (int a = 0; a < 4; ++a) {
+    f.data[static_cast<size_t>(2 * a)] = static_cast<uint8_t>(tenths[a]);
+    f.data[static_cast<size_t>(2 * a + 1)] = static_cast<uint8_t>(static_cast<uint16_t>(tenths[a]) >> 8);
+  }
+  f.timestamp_ns = 5;
+  ASSERT_TRUE(d.add(f));
+  auto s = d.latest();
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->retraction_mm[0], 100);
+  EXPECT_EQ(s->retraction_mm[1], -1);  // -0.5 rounds away from zero
+  EXPECT_EQ(s->retraction_mm[3], 0);   // refused
+  EXPECT_EQ(d.implausible(), 1);
+  EXPECT_EQ(static_cast<int>(s->controller_state), static_cast<int>(tg::arm_state::CONTROLLER_UNKNOWN));
+  CanFrame g;
+  g.id = 0x282;
+  g.len = 3;
+  g.data = {1, 0x34, 0x12};
+  g.timestamp_ns = 6;
+  ASSERT_TRUE(d.add(g));
+  s = d.latest();
+  EXPECT_EQ(static_cast<int>(s->controller_state), static_cast<int>(tg::arm_state::CONTROLLER_MOVING));
+  EXPECT_EQ(s->controller_heartbeat, 0x1234);
+  EXPECT_TRUE(s->link_ok);
+  EXPECT_EQ(s->timestamp_ns, 6);
+  g.data[0] = 9;  // not a CONTROLLER_* code
+  d.add(g);
+  EXPECT_EQ(static_cast<int>(d.latest()->controller_state), static_cast<int>(tg::arm_state::CONTROLLER_UNKNOWN));
+}
+
+}  // namespace
+}  // namespace tg::can
