@@ -164,6 +164,12 @@ int run_host(int argc, char** argv) {
       bus.publish(channel::kObstacles, output::to_obstacle_list(last_cycle, cycle));
       bus.publish(channel::kEgoMotion, ego::to_message(last_cycle.ego, cycle, static_cast<int>(pipe.dense_map().size()),
                                                        last_cycle.map_frames, process_ms));
+      if (last_cycle.ego.status == ego::Status::kRegistrationFailed) {
+        const auto& e = last_cycle.ego;
+        spdlog::debug("ego-motion: registration distrusted: {} of {} points inliers, score {:.3f} m, correction {:.3f} m, "
+                      "{} iterations", static_cast<int>(e.inlier_fraction * e.keypoints), e.keypoints, e.score_m, e.correction_m,
+                      e.iterations);
+      }
       if (++summary.ego_status[std::string(ego::to_string(last_cycle.ego.status))] == 1 &&
           last_cycle.ego.status != ego::Status::kOk && last_cycle.ego.status != ego::Status::kInitialised) {
         spdlog::warn("ego-motion: {} (first time)", ego::to_string(last_cycle.ego.status));

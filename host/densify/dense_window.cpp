@@ -31,19 +31,24 @@ size_t DenseWindow::points() const {
 int64_t DenseWindow::newest_ns() const { return count_ ? slots_[newest_].time_ns : std::numeric_limits<int64_t>::min(); }
 
 InsertStatus DenseWindow::insert(const FramePoints& f) {
-  if (count_ > 0 && f.time_ns <= slots_[newest_].time_ns) return InsertStatus::kOutOfOrder;
+  const bool joins = count_ > 0 && f.time_ns == slots_[newest_].time_ns;
+  if (count_ > 0 && f.time_ns < slots_[newest_].time_ns) return InsertStatus::kOutOfOrder;
   size_t finite = 0;
   for (const auto& p : f.xyz_m) finite += p.allFinite() ? 1 : 0;
   if (finite == 0) return InsertStatus::kEmpty;
-  // The slot after the newest is the oldest (or unused): reuse its buffers.
-  const size_t s = count_ == 0 ? 0 : (newest_ + 1) % slots_.size();
+  // A new instant takes the slot after the newest, the oldest (or unused): its buffers are reused.
+  const size_t s = joins ? newest_ : count_ == 0 ? 0 : (newest_ + 1) % slots_.size();
   Slot& slot = slots_[s];
-  slot.time_ns = f.time_ns;
-  slot.world_from_vehicle = f.world_from_vehicle;
-  slot.xyz_m.clear();
-  slot.reflectivity.clear();
-  slot.tag.clear();
-  slot.head_end.clear();
+  if (!joins) {
+    slot.time_ns = f.time_ns;
+    slot.world_from_vehicle = f.world_from_vehicle;
+    slot.xyz_m.clear();
+    slot.reflectivity.clear();
+    slot.tag.clear();
+    slot.head_end.clear();
+  }
+  // A joining frame is in the vehicle frame of its own pose: bring it into the slot's.
+  const Eigen::Isometry3d slot_from_frame = slot.world_from_vehicle.inverse() * f.world_from_vehicle;
   const size_t cap = static_cast<size_t>(config_.max_points_per_frame);
   InsertStatus status = InsertStatus::kInserted;
   for (size_t i = 0; i < f.xyz_m.size(); ++i) {
@@ -53,11 +58,12 @@ InsertStatus DenseWindow::insert(const FramePoints& f) {
       status = InsertStatus::kTruncated;
       continue;
     }
-    slot.xyz_m.push_back(f.xyz_m[i].cast<float>());
+    slot.xyz_m.push_back((joins ? slot_from_frame * f.xyz_m[i] : f.xyz_m[i]).cast<float>());
     slot.reflectivity.push_back(i < f.reflectivity.size() ? f.reflectivity[i] : 0);
     slot.tag.push_back(i < f.tag.size() ? f.tag[i] : 0);
     slot.head_end.push_back(i < f.head_end.size() ? f.head_end[i] : 1);
   }
+  if (joins) return status == InsertStatus::kTruncated ? status : InsertStatus::kJoined;
   newest_ = s;
   count_ = std::min(count_ + 1, slots_.size());
   return status;

@@ -31,7 +31,8 @@ struct WindowConfig {
 
 WindowConfig parse_window_config(config::Node& node);
 
-enum class InsertStatus : uint8_t { kInserted, kTruncated, kOutOfOrder, kEmpty };
+// kJoined: a frame of the newest frame's very instant (another head) was added to that slot.
+enum class InsertStatus : uint8_t { kInserted, kTruncated, kOutOfOrder, kEmpty, kJoined };
 
 struct FramePoints {
   int64_t time_ns = 0;
@@ -45,7 +46,8 @@ class DenseWindow {
  public:
   explicit DenseWindow(WindowConfig config = {});
 
-  // Adds the newest frame, dropping the oldest once N are held. Non-finite points are skipped.
+  // Adds the newest frame, dropping the oldest once N are held; a frame of the newest one's time joins
+  // its slot (N counts instants, each with every head's frame). Non-finite points are skipped.
   InsertStatus insert(const FramePoints& frame);
   // Every held point in the vehicle frame of world_from_vehicle at time_ns (usually the newest frame).
   void dense_map(const Eigen::Isometry3d& world_from_vehicle, int64_t time_ns, std::vector<DensePoint>& out) const;

@@ -41,6 +41,7 @@ std::string_view to_string(Status s) {
     case Status::kRegistrationFailed: return "registration failed: prior used, map unchanged";
     case Status::kEmptyFrame: return "empty frame: rejected";
     case Status::kOutOfOrder: return "frame out of time order: rejected";
+    case Status::kJoined: return "joined the last scan (same instant, another head)";
   }
   return "unknown";
 }
@@ -73,6 +74,7 @@ EgoMotion::EgoMotion(EgoMotionConfig config)
 
 void EgoMotion::reset() {
   map_.clear();
+  history_.clear();
   initialised_ = false;
   velocity_.setZero();
   odometry_valid_ = false;
@@ -82,21 +84,40 @@ EgoMotionResult EgoMotion::update(Scan scan, const decision::Motion& odometry) {
   EgoMotionResult out;
   out.time_ns = scan.time_ns;
   out.world_from_vehicle = pose_;
-  if (initialised_ && scan.time_ns <= time_ns_) {
+  const auto same_instant_ns = static_cast<int64_t>(config_.same_instant_s * 1e9);
+  const bool joins = initialised_ && std::abs(scan.time_ns - time_ns_) <= same_instant_ns;
+  if (initialised_ && !joins && scan.time_ns < time_ns_) {
     out.status = Status::kOutOfOrder;
     return out;
   }
   // Non-finite points are skipped everywhere below; they keep their index so that the caller's
   // per-point attributes stay aligned with deskewed_m.
-  std::vector<Eigen::Vector3d> finite;
-  finite.reserve(scan.points_m.size());
-  for (const auto& p : scan.points_m) {
-    if (p.allFinite()) finite.push_back(p);
-  }
-  out.points = static_cast<int>(finite.size());
-  out.points_not_finite = static_cast<int>(scan.points_m.size() - finite.size());
-  if (finite.empty()) {
+  for (const auto& p : scan.points_m) out.points += p.allFinite() ? 1 : 0;
+  out.points_not_finite = static_cast<int>(scan.points_m.size()) - out.points;
+  if (out.points == 0) {
     out.status = Status::kEmptyFrame;
+    return out;
+  }
+
+  if (joins) {
+    // The same instant from another head: the pose of the last scan, deskewed with its velocity.
+    if (config_.deskew) deskew(scan.points_m, scan.dt_ns, velocity_);
+    out.deskewed_m = std::move(scan.points_m);
+    // The keyframe of this instant holds every head's view, or a scan of one head alone would later
+    // be registered to a map of another head's part of the lining.
+    if (last_was_keyframe_) {
+      std::vector<Eigen::Vector3d> usable;
+      for (const auto& p : out.deskewed_m) {
+        if (p.allFinite()) usable.push_back(p);
+      }
+      map_.extend_newest(transformed(voxel_downsample(usable, config_.map_voxel_m), pose_));
+      out.keyframe = true;
+    }
+    out.time_ns = time_ns_;
+    out.prior = pose_;
+    out.velocity = velocity_;
+    out.odometry_used = odometry_valid_;
+    out.status = Status::kJoined;
     return out;
   }
 
@@ -115,7 +136,10 @@ EgoMotionResult EgoMotion::update(Scan scan, const decision::Motion& odometry) {
     odometry_valid_ = odometry.valid;
     chainage_m_ = odometry.chainage_m;
     add_keyframe(out.deskewed_m, pose_);
+    history_.assign(1, {time_ns_, pose_});
+    velocity_ = prior.velocity;
     out.world_from_vehicle = pose_;
+    out.velocity = velocity_;
     out.keyframe = true;
     out.status = Status::kInitialised;
     return out;
@@ -137,8 +161,7 @@ EgoMotionResult EgoMotion::update(Scan scan, const decision::Motion& odometry) {
   // 4. Accept or fall back to the prior; a distrusted scan never enters the map.
   const bool ok = trusted(out.registration, out.correction_m);
   const Eigen::Isometry3d pose = ok ? out.registration.T_target_source : prior.pose;
-  const double dt_s = static_cast<double>(scan.time_ns - time_ns_) * 1e-9;
-  velocity_ = log_se3(pose_.inverse() * pose) / dt_s;
+  update_velocity(scan.time_ns, pose);
   pose_ = pose;
   time_ns_ = scan.time_ns;
   odometry_valid_ = odometry.valid;
@@ -148,6 +171,7 @@ EgoMotionResult EgoMotion::update(Scan scan, const decision::Motion& odometry) {
   out.status = !ok ? Status::kRegistrationFailed : prior.odometry_used ? Status::kOk : Status::kOdometryGap;
 
   // 5. Update the local map when the train has moved on.
+  last_was_keyframe_ = false;
   if (ok && needs_keyframe(pose_)) {
     add_keyframe(out.deskewed_m, pose_);
     out.keyframe = true;
@@ -190,6 +214,21 @@ bool EgoMotion::trusted(const RegistrationResult& r, double correction_m) const 
   return correction_m <= config_.max_correction_m;
 }
 
+void EgoMotion::update_velocity(int64_t time_ns, const Eigen::Isometry3d& pose) {
+  const auto baseline_ns = static_cast<int64_t>(config_.velocity_baseline_s * 1e9);
+  // The newest earlier pose at least the baseline ago (the oldest kept, at the start).
+  const std::pair<int64_t, Eigen::Isometry3d>* base = nullptr;
+  for (const auto& h : history_) {
+    if (time_ns - h.first >= baseline_ns || !base) base = &h;
+  }
+  if (base && time_ns - base->first >= baseline_ns / 4) {
+    velocity_ = log_se3(base->second.inverse() * pose) / (static_cast<double>(time_ns - base->first) * 1e-9);
+  }
+  history_.emplace_back(time_ns, pose);
+  // Keep just what the baseline needs.
+  while (history_.size() > 2 && time_ns - history_[1].first >= baseline_ns) history_.pop_front();
+}
+
 bool EgoMotion::needs_keyframe(const Eigen::Isometry3d& pose) const {
   const Eigen::Isometry3d d = last_keyframe_pose_.inverse() * pose;
   const double angle_deg = Eigen::AngleAxisd(d.linear()).angle() * 180.0 / M_PI;
@@ -204,6 +243,7 @@ void EgoMotion::add_keyframe(const std::vector<Eigen::Vector3d>& deskewed, const
   }
   map_.add_keyframe(transformed(voxel_downsample(usable, config_.map_voxel_m), pose));
   last_keyframe_pose_ = pose;
+  last_was_keyframe_ = true;
 }
 
 }  // namespace tg::ego

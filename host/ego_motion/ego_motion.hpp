@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <deque>
 #include <string_view>
 #include <vector>
 
@@ -26,7 +27,8 @@ enum class Status : uint8_t {
   kOdometryGap = 2,         // registered, but the prior had no odometry (constant velocity only)
   kRegistrationFailed = 3,  // the registration was not trusted: the prior is the pose, map unchanged
   kEmptyFrame = 4,          // no usable point: rejected, state unchanged
-  kOutOfOrder = 5,          // not newer than the last scan: rejected, state unchanged
+  kOutOfOrder = 5,          // older than the last scan: rejected, state unchanged
+  kJoined = 6,              // another head's frame of the last scan's instant: takes that scan's pose
 };
 std::string_view to_string(Status s);
 // The scan changed the pose estimate (it was not rejected).
@@ -51,6 +53,12 @@ struct EgoMotionConfig {
   // the estimate is the prior; an undamped constant-velocity prior would integrate its own noise there.
   bool rails_prior = true;
   double rotation_rate_decay = 0.5;
+  // The velocity is the motion over at least this long. why: two heads' frames may be a few ms
+  // apart, and a millimetre of registration noise over a millisecond is a metre per second.
+  double velocity_baseline_s = 0.09;
+  // A scan this close in time to the last one is the same instant seen by another head (heads on one
+  // PTP clock and frame rate end their frames together): it joins that scan instead of being registered.
+  double same_instant_s = 0.001;
   bool deskew = true;
 };
 
@@ -120,6 +128,7 @@ class EgoMotion {
   Prior predict(int64_t time_ns, const decision::Motion& odometry) const;
   bool trusted(const RegistrationResult& r, double correction_m) const;
   bool needs_keyframe(const Eigen::Isometry3d& pose) const;
+  void update_velocity(int64_t time_ns, const Eigen::Isometry3d& pose);
   void add_keyframe(const std::vector<Eigen::Vector3d>& deskewed, const Eigen::Isometry3d& pose);
 
   EgoMotionConfig config_;
@@ -129,7 +138,9 @@ class EgoMotion {
   Eigen::Isometry3d pose_ = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d last_keyframe_pose_ = Eigen::Isometry3d::Identity();
   Vector6d velocity_ = Vector6d::Zero();
+  std::deque<std::pair<int64_t, Eigen::Isometry3d>> history_;  // recent accepted poses, for velocity_
   bool odometry_valid_ = false;
+  bool last_was_keyframe_ = false;  // the last registered scan entered the map: joining frames do too
   double chainage_m_ = 0;
 };
 

@@ -28,6 +28,8 @@ EgoMotionConfig parse_ego_motion_config(config::Node& n) {
   c.deskew = n.boolean("deskew", c.deskew);
   c.rails_prior = n.boolean("rails_prior", c.rails_prior);
   c.rotation_rate_decay = n.number("rotation_rate_decay", {0.0, 1.0}, c.rotation_rate_decay);
+  c.same_instant_s = n.number("same_instant_s", {0.0, 0.05, "s"}, c.same_instant_s);
+  c.velocity_baseline_s = n.number("velocity_baseline_s", {0.0, 2.0, "s"}, c.velocity_baseline_s);
   c.registration.max_iterations = static_cast<int>(n.integer("max_iterations", {1, 100}, c.registration.max_iterations));
   c.registration.robust_chi2 = n.number("robust_chi2", {0.5, 1000.0}, c.registration.robust_chi2);
   c.registration.use_degeneracy = n.boolean("degeneracy_check", c.registration.use_degeneracy);

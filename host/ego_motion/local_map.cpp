@@ -20,6 +20,12 @@ void LocalMap::add_keyframe(std::vector<Eigen::Vector3d> world_points_m) {
   }
 }
 
+void LocalMap::extend_newest(const std::vector<Eigen::Vector3d>& world_points_m) {
+  if (keyframes_.empty()) return;
+  for (auto& level : levels_) level.update(world_points_m, +1);
+  keyframes_.back().insert(keyframes_.back().end(), world_points_m.begin(), world_points_m.end());
+}
+
 void LocalMap::clear() {
   for (auto& level : levels_) level.clear();
   keyframes_.clear();

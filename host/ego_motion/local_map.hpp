@@ -16,6 +16,8 @@ class LocalMap {
   LocalMap(const std::vector<double>& level_voxels_m, const GaussianMapConfig& voxel_config, int max_keyframes);
 
   void add_keyframe(std::vector<Eigen::Vector3d> world_points_m);
+  // Adds points to the newest keyframe (another head's view of the same instant).
+  void extend_newest(const std::vector<Eigen::Vector3d>& world_points_m);
   void clear();
   bool empty() const { return keyframes_.empty(); }
   size_t keyframes() const { return keyframes_.size(); }

@@ -195,7 +195,7 @@ json run_sim(const SimCase& c, int frames, const ego::EgoMotionConfig& ego_confi
     fp.world_from_vehicle = r.world_from_vehicle;
     fp.xyz_m = r.deskewed_m;
     window.insert(fp);
-    if (k >= 10 && k % 10 == 0) {
+    if (k >= 10 && k % 10 == 0 && c.config.curve_radius_m == 0) {
       std::vector<densify::DensePoint> map;
       window.dense_map(r.world_from_vehicle, r.time_ns, map);
       std::vector<Eigen::Vector3f> all, newest;
@@ -390,6 +390,11 @@ int main(int argc, char** argv) {
     rich.config.bracket_spacing_m = 0.2;
     rich.config.seed = 23;
     cases.push_back(rich);
+    SimCase curve{"sim_curve_r5000_cantilevers", featured.config};
+    curve.config.curve_radius_m = 5000.0;  // the tightest curve of a 300 km/h line
+    curve.config.joint_spacing_m = 12.0;   // construction joints of a cast-in-place lining
+    curve.config.seed = 29;
+    cases.push_back(curve);
   }
   if (smoke) cases.resize(1);
   for (const auto& c : cases) {

@@ -63,7 +63,7 @@ TEST(DenseWindow, RejectsEmptyAndOutOfOrderFramesWithoutChange) {
   DenseWindow w({10, 1000});
   ASSERT_EQ(w.insert(frame(1000, 0)), InsertStatus::kInserted);
   ASSERT_EQ(w.insert(frame(1100, 0.1)), InsertStatus::kInserted);
-  EXPECT_EQ(w.insert(frame(1100, 0.2)), InsertStatus::kOutOfOrder);
+  EXPECT_EQ(w.insert(frame(1050, 0.2)), InsertStatus::kOutOfOrder);
   EXPECT_EQ(w.insert(frame(900, 0.2)), InsertStatus::kOutOfOrder);
   EXPECT_EQ(w.insert(frame(1200, 0.2, 0)), InsertStatus::kEmpty);
   FramePoints nan = frame(1300, 0.3, 5);
@@ -72,6 +72,19 @@ TEST(DenseWindow, RejectsEmptyAndOutOfOrderFramesWithoutChange) {
   EXPECT_EQ(w.frames(), 2);
   EXPECT_EQ(w.points(), 200u);
   EXPECT_EQ(w.newest_ns(), 1100);
+}
+
+TEST(DenseWindow, AnotherHeadsFrameOfTheSameInstantJoinsItsSlot) {
+  DenseWindow w({3, 1000});
+  w.insert(frame(100, 0.0, 10));
+  w.insert(frame(200, 0.3, 10));
+  EXPECT_EQ(w.insert(frame(200, 0.3, 5)), InsertStatus::kJoined);
+  EXPECT_EQ(w.frames(), 2);
+  EXPECT_EQ(w.points(), 25u);
+  w.insert(frame(300, 0.6, 10));
+  w.insert(frame(400, 0.9, 10));  // drops the instant 100
+  EXPECT_EQ(w.frames(), 3);
+  EXPECT_EQ(w.points(), 35u);
 }
 
 TEST(DenseWindow, SkipsNonFinitePointsAndCapsFrameSize) {

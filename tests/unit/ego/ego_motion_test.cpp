@@ -85,8 +85,13 @@ TEST(EgoMotion, BadInputGivesAClearStatusAndLeavesTheStateAlone) {
 
   Scan old = sim.scan(3).scan;
   EXPECT_EQ(ego.update(old, next.odometry).status, Status::kOutOfOrder);
+  unchanged();
+  // The last scan's instant again (another head): joins it, with its pose; nothing else changes.
   Scan same = sim.scan(4).scan;
-  EXPECT_EQ(ego.update(same, next.odometry).status, Status::kOutOfOrder);
+  const auto rs = ego.update(same, next.odometry);
+  EXPECT_EQ(rs.status, Status::kJoined);
+  EXPECT_TRUE(rs.world_from_vehicle.isApprox(pose));
+  EXPECT_EQ(rs.deskewed_m.size(), same.points_m.size());
   unchanged();
 
   // Some NaNs among good points: registered, the NaNs counted, none in the map or the output pose.
@@ -213,6 +218,62 @@ TEST(PipelineDenseMap, AccumulatesNFramesAndPublishesTheEgoMotion) {
   EXPECT_EQ(out.roi.excluded, 100);  // car body and arm boxes
   EXPECT_GE(out.roi.out_of_range, 50);
   EXPECT_EQ(out.roi.not_finite, 1);
+}
+
+ingest::AssembledFrame assembled(const lidar::LidarFrame& lf, const std::string& head, int64_t id, const Eigen::Isometry3d& mount) {
+  ingest::AssembledFrame f;
+  f.head_id = head;
+  f.frame_id = id;
+  f.start_ns = lf.start_ns;
+  f.duration_ns = lf.duration_ns;
+  f.vehicle_from_lidar = mount;
+  for (const auto& p : lf.points) f.points.push_back({{p.x_m, p.y_m, p.z_m}, p.time_offset_ns, p.reflectivity, p.tag});
+  return f;
+}
+
+// Two heads on one clock, cycles as tg-host runs them: each frame triggers one, paired with the
+// other head's latest, in either arrival order. The second frame of an instant joins the first (its
+// pose, its keyframe): a scan of one head must never be registered to a map of the other head's
+// part of the lining alone (that put the vehicle 16 cm off in the live system).
+TEST(PipelineDenseMap, TwoHeadsOfOneInstantShareOnePoseAndOneKeyframe) {
+  test::SimTunnelConfig c;
+  c.start_chainage_m = 0;
+  c.heads = {test::demo_head_f1(), test::demo_head_f2()};
+  c.obstacles.push_back(test::bracket_on_lining(0, 10.75, 67.0, {0.10, 0.15, 0.14}));
+  test::SimTunnel sim(c);
+  PipelineConfig pc = host::load_host_config(test::source("deploy/config/demo/host.yaml")).pipeline;
+  pc.head_end = {{"F1", 1}, {"F2", 1}};
+  Pipeline pipe(pc);
+  ingest::AssembledFrame latest[2];
+  CycleOutput out;
+  for (int n = 0; n < 20; ++n) {
+    const size_t first = n % 3 == 0 ? 1 : 0;  // F2 sometimes arrives first
+    for (size_t h : {first, 1 - first}) {
+      latest[h] = assembled(sim.head_frame(h, n), h ? "F2" : "F1", n, c.heads[h]);
+      CycleInput in;
+      in.time_ns = latest[h].start_ns + latest[h].duration_ns;
+      for (const auto& f : latest) {
+        if (!f.points.empty()) in.frames.push_back(&f);
+      }
+      in.motion = sim.odometry_at(in.time_ns);
+      out = pipe.process(in);
+      if (n > 0) {
+        EXPECT_EQ(out.ego.status, h == first ? ego::Status::kOk : ego::Status::kJoined) << n << " " << h;
+      }
+    }
+  }
+  const Eigen::Isometry3d truth = sim::map_from_vehicle(sim.world(), [&] {
+    sim::ConstantSpeedMotion m;
+    m.epoch_ns = 1'000'000'000'000;
+    m.start_chainage_m = 0;
+    m.speed_m_s = c.speed_m_s;
+    return m;
+  }(), out.ego.time_ns);
+  const Eigen::Vector3d e = out.ego.world_from_vehicle.translation() - truth.translation();
+  EXPECT_LT(std::hypot(e.y(), e.z()), 0.01) << e.transpose();
+  EXPECT_NEAR(e.x(), 0.0, 0.01);
+  EXPECT_EQ(out.map_frames, 10);  // instants, each with both heads
+  EXPECT_GT(pipe.dense_map().size(), 10u * 2u * 20'000u);
 }
 
 }  // namespace

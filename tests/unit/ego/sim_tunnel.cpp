@@ -27,6 +27,12 @@ sim::Obstacle on_lining(const sim::CrossSection& section, int32_t id, double cha
 
 }  // namespace
 
+sim::Obstacle bracket_on_lining(int32_t id, double chainage_m, double angle_deg, const Eigen::Vector3d& size_m) {
+  auto o = on_lining(sim::default_double_track_section(), id, chainage_m, angle_deg, size_m);
+  o.kind = "raised_object";
+  return o;
+}
+
 Eigen::Isometry3d demo_head_f1() { return pose::from_xyz_rpy({1.0, 0.6, 4.5}, {0, -20, 0}); }
 Eigen::Isometry3d demo_head_f2() { return pose::from_xyz_rpy({1.0, -0.6, 4.5}, {0, -42, 0}); }
 
@@ -49,7 +55,16 @@ SimTunnel::SimTunnel(SimTunnelConfig config) : config_(std::move(config)) {
       obstacles.push_back(on_lining(section, id++, s, angle, {0.12, 0.12, 0.10}));
     }
   }
-  world_ = std::make_unique<sim::TunnelWorld>(section, std::move(obstacles));
+  for (auto o : config_.obstacles) {
+    o.id = id++;
+    obstacles.push_back(o);
+  }
+  sim::WorldConfig wc;
+  wc.section = section;
+  wc.obstacles = std::move(obstacles);
+  if (config_.curve_radius_m > 0) wc.alignment = sim::Alignment(1.0 / config_.curve_radius_m);
+  wc.lining.joint_spacing_m = config_.joint_spacing_m;
+  world_ = std::make_unique<sim::TunnelWorld>(std::move(wc));
   motion_.epoch_ns = 1'000'000'000'000;
   motion_.start_chainage_m = config_.start_chainage_m;
   motion_.speed_m_s = config_.speed_m_s;
@@ -80,13 +95,21 @@ SimScan SimTunnel::scan(int64_t n) {
     }
     s.points_per_head = static_cast<int>(f.points.size());
   }
-  s.truth_world_from_vehicle = motion_.world_from_vehicle(end_ns);
-  const double travelled = motion_.chainage_at(end_ns) - config_.start_chainage_m;
-  s.odometry.valid = true;
-  s.odometry.chainage_m = config_.start_chainage_m + config_.odometry_scale * travelled;
-  s.odometry.speed_m_s = config_.odometry_scale * config_.speed_m_s;
-  s.odometry.direction = 1;
+  s.truth_world_from_vehicle = sim::map_from_vehicle(*world_, motion_, end_ns);
+  s.odometry = odometry_at(end_ns);
   return s;
+}
+
+lidar::LidarFrame SimTunnel::head_frame(size_t h, int64_t n) { return lidars_.at(h)->frame(n); }
+
+decision::Motion SimTunnel::odometry_at(int64_t t_ns) const {
+  decision::Motion m;
+  const double travelled = motion_.chainage_at(t_ns) - config_.start_chainage_m;
+  m.valid = true;
+  m.chainage_m = config_.start_chainage_m + config_.odometry_scale * travelled;
+  m.speed_m_s = config_.odometry_scale * config_.speed_m_s;
+  m.direction = 1;
+  return m;
 }
 
 double SimTunnel::arch_residual_m(const Eigen::Vector3d& p) const {

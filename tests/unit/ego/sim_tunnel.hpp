@@ -21,9 +21,12 @@ struct SimTunnelConfig {
   double start_chainage_m = 100.0;
   double feature_spacing_m = 0.0;       // 0: a smooth tube; else a cantilever every this many metres
   double bracket_spacing_m = 0.0;       // 0: none; else a small bracket on the arch every this many metres
+  double curve_radius_m = 0.0;          // 0: straight; else curving left with this radius (>= 5000 on a high-speed line)
+  double joint_spacing_m = 0.0;         // construction joints of the lining (grooves), 0: none
   double range_sigma_m = 0.02;
   double max_range_m = 60.0;
   std::vector<Eigen::Isometry3d> heads;  // vehicle_from_lidar; empty: the demo's F1 head
+  std::vector<sim::Obstacle> obstacles;  // more obstacles (see bracket_on_lining)
   uint64_t seed = 7;
 };
 
@@ -34,10 +37,17 @@ struct SimScan {
   int points_per_head = 0;
 };
 
+// A box standing on the arch at angle_deg about the arch centre, protruding by size.z (the scenario
+// files' on_lining placement).
+sim::Obstacle bracket_on_lining(int32_t id, double chainage_m, double angle_deg, const Eigen::Vector3d& size_m);
+
 class SimTunnel {
  public:
   explicit SimTunnel(SimTunnelConfig config);
   SimScan scan(int64_t n);  // scan n ends at epoch + (n + 1) * 100 ms
+  // Head h's frame n alone, as its driver delivers it (LiDAR frame), and the odometry at its end.
+  lidar::LidarFrame head_frame(size_t h, int64_t n);
+  decision::Motion odometry_at(int64_t t_ns) const;
   const SimTunnelConfig& config() const { return config_; }
   const sim::TunnelWorld& world() const { return *world_; }
   // Radial distance of a world point from the arch surface (metres, + inside), for wall thickness.
