@@ -48,6 +48,7 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(integration)
+add_subdirectory(scenario)
 if(TG_BUILD_BENCH)
   add_subdirectory(bench/registration)
   add_subdirectory(bench/sim)

@@ -194,7 +194,9 @@ int run_head(int argc, char** argv) {
 
   HeartbeatPublisher heartbeat(bus, "tg-head", "HEAD", cfg.head_id,
                                static_cast<int64_t>(1e9 / cfg.heartbeat_hz));
-  const int64_t odom_period_ns = static_cast<int64_t>(1e9 / cfg.odometry.rate_hz);
+  // A simulated run faster than real time keeps the odometry rate in simulated time.
+  const double odom_time_scale = cfg.odometry.driver == "sim" ? motion.time_scale : 1.0;
+  const int64_t odom_period_ns = static_cast<int64_t>(1e9 / (cfg.odometry.rate_hz * odom_time_scale));
   int64_t next_odom = clock::monotonic_ns(), next_status = clock::monotonic_ns();
   int64_t last_problem_count = 0;
   spdlog::info("head {} publishing {} ({} lidar){}", cfg.head_id, lidar_channel, lidar_source->driver(),

@@ -39,6 +39,7 @@ int run_eval(int argc, char** argv) {
   app.add_option("--png", png_path, "PNG plot");
   app.add_option("--match-radius-m", cfg.match_radius_m, "a report this close to an obstacle's geometry is that obstacle")
       ->check(CLI::Range(0.01, 5.0));
+  app.add_option("--min-reports", cfg.min_reports, "reports (cycles) it takes to call an obstacle detected")->check(CLI::Range(1, 1000));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -67,6 +67,7 @@ class TruthTimeline {
     const double f = static_cast<double>(t - s[k0].t_ns) / static_cast<double>(s[k1].t_ns - s[k0].t_ns);
     ObstacleState o = f < 0.5 ? *a : *b;
     o.distance_ahead_m = a->distance_ahead_m + f * (b->distance_ahead_m - a->distance_ahead_m);
+    if (std::isfinite(a->threat_ahead_m) && std::isfinite(b->threat_ahead_m)) o.threat_ahead_m = a->threat_ahead_m + f * (b->threat_ahead_m - a->threat_ahead_m);
     o.centroid_vehicle_m = a->centroid_vehicle_m + f * (b->centroid_vehicle_m - a->centroid_vehicle_m);
     if (a->in_zone && b->in_zone) {
       o.clearance_zone_m = a->clearance_zone_m + f * (b->clearance_zone_m - a->clearance_zone_m);
@@ -89,6 +90,7 @@ struct Matched {
   const tg::obstacle* report;
   ObstacleState truth;
   double geometry_distance_m;
+  double seen_ahead_m;  // where the reported part is: its (matched, so true) centroid ahead of the arm
 };
 
 }  // namespace
@@ -132,21 +134,30 @@ Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cf
         sc.compact = to.compact;
         sc.recess = to.recess;
         sc.expected_detection = (to.kind == "raised_object" || to.kind == "cable") && to.in_detection_width &&
-                                to.protrusion_m >= cfg.min_height_m && to.width_m >= cfg.min_width_m - 1e-4;
+                                // (half a millimetre: the truth's surface sampling, not a tolerance of the requirement)
+                                to.protrusion_m >= cfg.min_height_m - 5e-4 && to.width_m >= cfg.min_width_m - 5e-4;
         sc.expected_warning = !to.recess && to.clearance_working_m - h.margin_m <= -cfg.intrusion_m;
-        // Entering: the sample where the nearest point first came within the far edge (interpolated).
-        sc.entered_zone_ns = s.t_ns;
-        if (k > 0) {
-          for (const auto& p : truth.samples[k - 1].obstacles) {
-            if (p.id != o.id || p.distance_ahead_m <= o.distance_ahead_m) continue;
-            const double f = std::clamp((p.distance_ahead_m - h.zone_far_m) / (p.distance_ahead_m - o.distance_ahead_m), 0.0, 1.0);
-            sc.entered_zone_ns = truth.samples[k - 1].t_ns + static_cast<int64_t>(f * static_cast<double>(s.t_ns - truth.samples[k - 1].t_ns));
+      }
+      // Entering the zone: when the part that matters (for an obstacle that must be warned, the part
+      // that intrudes; else its nearest point) first comes within the far edge, between two samples.
+      auto sc = scores.find(o.id);
+      if (sc != scores.end() && sc->second.entered_zone_ns == 0) {
+        const bool threat = sc->second.expected_warning;
+        const double d = threat ? o.threat_ahead_m : o.distance_ahead_m;
+        if (d <= h.zone_far_m) {
+          sc->second.entered_zone_ns = s.t_ns;
+          if (k > 0) {
+            for (const auto& p : truth.samples[k - 1].obstacles) {
+              const double dp = threat ? p.threat_ahead_m : p.distance_ahead_m;
+              if (p.id != o.id || !std::isfinite(dp) || dp <= d) continue;
+              const double f = std::clamp((dp - h.zone_far_m) / (dp - d), 0.0, 1.0);
+              sc->second.entered_zone_ns = truth.samples[k - 1].t_ns + static_cast<int64_t>(f * static_cast<double>(s.t_ns - truth.samples[k - 1].t_ns));
+            }
           }
         }
       }
       if (o.at_arm) {
         least_at_arm = std::min(least_at_arm, o.clearance_arm_m);
-        auto sc = scores.find(o.id);
         if (sc != scores.end() && !(sc->second.min_clearance_arm_m <= o.clearance_arm_m)) sc->second.min_clearance_arm_m = o.clearance_arm_m;
       }
     }
@@ -189,7 +200,8 @@ Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cf
         if (o.risk_level >= tg::obstacle::RISK_NOTICE) unmatched.push_back({p.x(), l->timestamp_ns, o.risk_level});
         continue;
       }
-      if (state) matched[best->id].push_back({l->timestamp_ns, &o, *state, best_d});
+      const double seen = l->direction >= 0 ? c_v.x() - h.arm_front_x_m : h.arm_rear_x_m - c_v.x();
+      if (state) matched[best->id].push_back({l->timestamp_ns, &o, *state, best_d, seen});
     }
   }
 
@@ -198,16 +210,15 @@ Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cf
     const TruthObstacle& t = truth.obstacles.at(id);
     std::vector<double> pos, size, vol, clr, cls;
     for (const auto& m : matched[id]) {
-      const double ahead = m.truth.distance_ahead_m;
-      if (ahead < h.zone_near_m || ahead > h.zone_far_m + 0.5) continue;  // only what is reported in the zone counts
-      ++sc.reports;
-      if (!sc.detected) {
-        sc.detected = true;
-        sc.first_detection_m = ahead;
-      }
-      if (!sc.warned && m.report->risk_level >= tg::obstacle::RISK_WARNING) {
+      // Only what is reported in the zone counts (with half a metre for the part's extent).
+      if (m.seen_ahead_m < h.zone_near_m - 0.5 || m.seen_ahead_m > h.zone_far_m + 0.5) continue;
+      if (++sc.reports == 1) sc.first_detection_m = m.seen_ahead_m;
+      if (sc.reports >= cfg.min_reports) sc.detected = true;
+      // A warning counts while the part that intrudes is still at least the near edge ahead.
+      const double lead = sc.expected_warning ? m.truth.threat_ahead_m : m.seen_ahead_m;
+      if (!sc.warned && m.report->risk_level >= tg::obstacle::RISK_WARNING && lead >= h.zone_near_m) {
         sc.warned = true;
-        sc.first_warning_m = ahead;
+        sc.first_warning_m = lead;
         sc.warning_delay_s = static_cast<double>(m.t_ns - sc.entered_zone_ns) * 1e-9;
       }
       const Eigen::Vector3d c_v(m.report->centroid_mm[0] * 1e-3, m.report->centroid_mm[1] * 1e-3, m.report->centroid_mm[2] * 1e-3);
@@ -223,6 +234,7 @@ Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cf
       if (m.truth.in_zone) clr.push_back(m.report->clearance_mm * 1e-3 - m.truth.clearance_zone_m);
       cls.push_back(m.report->obstacle_class == t.obstacle_class ? 1.0 : 0.0);
     }
+    if (!sc.detected) sc.first_detection_m = NAN;
     sc.position_error_m = median(pos);
     sc.size_error_m = median(size);
     sc.volume_error = median(vol);
@@ -311,7 +323,7 @@ Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cf
     if (sc == scores.end()) continue;
     const auto& t = truth.obstacles.at(id);
     for (const auto& m : ms) {
-      if (m.truth.distance_ahead_m < h.zone_near_m || m.truth.distance_ahead_m > h.zone_far_m + 0.5) continue;
+      if (m.seen_ahead_m < h.zone_near_m - 0.5 || m.seen_ahead_m > h.zone_far_m + 0.5) continue;
       if (t.compact && !t.recess) {
         const Eigen::Vector3d c_v(m.report->centroid_mm[0] * 1e-3, m.report->centroid_mm[1] * 1e-3, m.report->centroid_mm[2] * 1e-3);
         pos_all.push_back((c_v - m.truth.centroid_vehicle_m).norm());
@@ -384,7 +396,7 @@ Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cf
   {
     int n = 0, k = 0;
     for (const auto& s : out.obstacles) {
-      if (!s.expected_detection || s.width_m > cfg.smallest_width_m) continue;
+      if (!s.expected_detection || s.width_m > cfg.smallest_width_m + 5e-4) continue;
       ++n;
       k += s.detected;
     }

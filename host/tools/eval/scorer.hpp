@@ -25,6 +25,7 @@ struct SystemRun {
 
 struct EvalConfig {
   double match_radius_m = 0.30;          // a report this close to an obstacle's geometry is that obstacle
+  int min_reports = 2;                   // reports (cycles) it takes to call an obstacle detected: one could be chance
   double false_alarm_gap_m = 1.0;        // unmatched reports closer than this along the track are one episode
   double min_height_m = 0.060;           // raised objects and cables the requirement covers: this high ...
   double min_width_m = 0.005;            // ... and this wide
@@ -45,12 +46,13 @@ struct ObstacleScore {
   bool in_detection_width = false, compact = false, recess = false;
   bool expected_detection = false;      // a raised object or cable the requirement covers
   bool expected_warning = false;        // intrudes into the inflated envelope by at least intrusion_m
-  int64_t entered_zone_ns = 0;          // when its nearest point came within the zone's far edge
+  int64_t entered_zone_ns = 0;          // when the part that matters came within the zone's far edge (for one that must
+                                        // be warned: its intruding part; else its nearest point)
   int reports = 0;                      // reports matched to it while it was in the zone
-  bool detected = false;                // reported while at least the zone's near edge ahead
-  double first_detection_m = NAN;       // how far ahead it was when first reported
-  bool warned = false;                  // reported at WARNING or above, at least the near edge ahead
-  double first_warning_m = NAN;
+  bool detected = false;                // reported in min_reports cycles while at least the zone's near edge ahead
+  double first_detection_m = NAN;       // how far ahead the reported part was when first reported
+  bool warned = false;                  // reported at WARNING or above while its intruding part was >= the near edge ahead
+  double first_warning_m = NAN;         // how far ahead that part was then
   double warning_delay_s = NAN;         // from entering the zone to the first warning
   double position_error_m = NAN;        // medians over its reports (compact: centroid; else distance to its geometry)
   double size_error_m = NAN;            // compact only: largest edge-length difference

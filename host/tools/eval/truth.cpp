@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <set>
 #include <tuple>
 
 namespace tg::eval {
@@ -98,10 +97,14 @@ TruthObstacle TruthModel::describe(const sim::Obstacle& o) const {
   t.volume_m3 = total;
   if (total > 0) t.centroid_m /= total;
 
-  // Surface points, one per 5 cm along the track and 2 mm across: what clearances are computed over.
-  // Fine enough (1 mm on a bolt, 4 mm on a 2 m tube) that extents and heights are right to a millimetre.
-  std::set<std::tuple<int64_t, int64_t, int64_t>> seen;
-  std::vector<Eigen::Vector3d> visible;  // every surface point inside the tunnel, before thinning
+  // Surface points: fine enough (1 mm on a bolt, 4 mm on a 2 m tube) that extents and heights are
+  // right to a millimetre.
+  std::vector<Eigen::Vector3d> visible;  // those inside the tunnel
+  struct Keyed {
+    int64_t y, z;
+    double s;
+  };
+  std::vector<Keyed> keyed;
   for (const auto& p : t.parts) {
     const double longest = p.shape == sim::ObstacleShape::kCylinder ? std::max((p.p1 - p.p0).norm(), 2 * p.radius_m)
                            : p.shape == sim::ObstacleShape::kArchBand ? 1.0
@@ -109,9 +112,19 @@ TruthObstacle TruthModel::describe(const sim::Obstacle& o) const {
     const double spacing = p.shape == sim::ObstacleShape::kArchBand ? 0.01 : std::clamp(longest / 100.0, 0.001, 0.004);
     for (const auto& q : sim::surface_samples(p, spacing)) {
       if (sim::inside_section(poly, {q.y(), q.z()}) != t.recess) visible.push_back(q);
-      const auto key = std::make_tuple(std::llround(q.x() / 0.05), std::llround(q.y() / 0.002), std::llround(q.z() / 0.002));
-      if (seen.insert(key).second) t.surface.push_back(q);
+      keyed.push_back({std::llround(q.y() / 0.002), std::llround(q.z() / 0.002), q.x()});
     }
+  }
+  // The profile: per cross-section position, each run of chainage it occupies (gaps up to the coarsest
+  // sampling along the track, 0.5 m on a band, are one run).
+  std::sort(keyed.begin(), keyed.end(), [](const Keyed& a, const Keyed& b) { return std::tie(a.y, a.z, a.s) < std::tie(b.y, b.z, b.s); });
+  for (size_t i = 0; i < keyed.size();) {
+    size_t j = i + 1;
+    while (j < keyed.size() && keyed[j].y == keyed[i].y && keyed[j].z == keyed[i].z && keyed[j].s - keyed[j - 1].s <= 0.55) ++j;
+    const Eigen::Vector2d yz(keyed[i].y * 0.002, keyed[i].z * 0.002);
+    const auto c = working_.clearance(yz);
+    t.profile.push_back({yz, keyed[i].s, keyed[j - 1].s, c.plain_m, c.actuator});
+    i = j;
   }
 
   // Extent of the visible part: along the solid's own axes when it is one box or bar, else along
@@ -156,11 +169,10 @@ TruthObstacle TruthModel::describe(const sim::Obstacle& o) const {
   t.in_detection_width = !visible.empty() && t.angle_max_deg >= width_min_deg_ && t.angle_min_deg <= width_max_deg_;
 
   t.clearance_working_m = std::numeric_limits<double>::infinity();
-  for (const auto& q : t.surface) {
-    const auto c = working_.clearance({q.y(), q.z()});
-    if (c.plain_m < t.clearance_working_m) {
-      t.clearance_working_m = c.plain_m;
-      t.actuator_working = c.actuator;
+  for (const auto& q : t.profile) {
+    if (q.clearance_working_m < t.clearance_working_m) {
+      t.clearance_working_m = q.clearance_working_m;
+      t.actuator_working = q.actuator_working;
     }
   }
   return t;
@@ -171,16 +183,16 @@ std::vector<const TruthObstacle*> TruthModel::obstacles_near(double s_lo, double
   for (const auto& o : world_.obstacles_between(s_lo, s_hi)) {
     auto it = known_.find(o.id);
     if (it == known_.end()) {
-      it = known_.emplace(o.id, std::make_unique<TruthObstacle>(describe(o))).first;
-      if (fresh) fresh->push_back(it->second.get());
+      it = known_.emplace(o.id, Known{std::make_unique<TruthObstacle>(describe(o)), {}, false, {}}).first;
+      if (fresh) fresh->push_back(it->second.truth.get());
     }
-    out.push_back(it->second.get());
+    out.push_back(it->second.truth.get());
   }
   return out;
 }
 
 void TruthModel::forget_before(double s) {
-  for (auto it = known_.begin(); it != known_.end();) it = it->second->s_max_m < s ? known_.erase(it) : std::next(it);
+  for (auto it = known_.begin(); it != known_.end();) it = it->second.truth->s_max_m < s ? known_.erase(it) : std::next(it);
 }
 
 TruthSample TruthModel::sample(int64_t t_ns, const std::array<int32_t, 4>& retraction_mm, bool arm_known, int direction) {
@@ -195,29 +207,38 @@ TruthSample TruthModel::sample(int64_t t_ns, const std::array<int32_t, 4>& retra
   const auto& env = envelope_config_;
   const sim::Alignment& align = world_.alignment();
   for (const TruthObstacle* o : obstacles_near(s.chainage_m - 20.0, s.chainage_m + 30.0)) {
+    Known& k = known_.at(o->id);
     ObstacleState st;
     st.id = o->id;
     st.distance_ahead_m = std::numeric_limits<double>::infinity();
     double zone = std::numeric_limits<double>::infinity(), zone_now = zone, arm = zone;
     int zone_act = -1, arm_act = -1;
-    for (const auto& q : o->surface) {
-      // The vehicle frame is the local frame tangent to the track at the vehicle's chainage.
-      const Eigen::Vector3d v = align.local_from_track(s.chainage_m, q);
-      const double ahead = posed_.distance_ahead_m(v.x(), s.direction);
+    // Chainage relative to the vehicle stands for vehicle x: on a curve of R >= 5000 m they differ
+    // by x^3 / 6R^2, 0.05 mm at 20 m; and alongside the arm the track frame is the vehicle frame.
+    const double near = s.direction > 0 ? env.arm_front_x_m + env.zone_near_m : env.arm_rear_x_m - env.zone_far_m;
+    const double far = s.direction > 0 ? env.arm_front_x_m + env.zone_far_m : env.arm_rear_x_m - env.zone_near_m;
+    for (size_t i = 0; i < o->profile.size(); ++i) {
+      const auto& q = o->profile[i];
+      const double lo = q.s_min_m - s.chainage_m, hi = q.s_max_m - s.chainage_m;
+      const double ahead = s.direction > 0 ? lo - env.arm_front_x_m : env.arm_rear_x_m - hi;
       st.distance_ahead_m = std::min(st.distance_ahead_m, ahead);
-      const bool in_zone = ahead >= env.zone_near_m && ahead <= env.zone_far_m;
-      const bool at_arm = v.x() >= env.arm_rear_x_m && v.x() <= env.arm_front_x_m;
+      if (q.clearance_working_m < env.margin_m) st.threat_ahead_m = std::min(st.threat_ahead_m, ahead);
+      const bool in_zone = hi >= near && lo <= far;
+      const bool at_arm = hi >= env.arm_rear_x_m && lo <= env.arm_front_x_m;
+      if (!in_zone && !at_arm) continue;
+      // The clearance at the arm's pose, per profile point, is computed again only when the arm moved.
+      if (!k.posed_valid || k.posed_for != retraction_mm) {
+        k.posed_clearance.assign(o->profile.size(), NAN);
+        k.posed_for = retraction_mm;
+        k.posed_valid = true;
+      }
+      double& now = k.posed_clearance[i];
+      if (std::isnan(now)) now = posed_.clearance(q.yz_m).plain_m;
       if (in_zone) {
-        // Ahead, what matters is the clearance the arm will have when it gets there: the envelope
-        // follows the track, so this is the obstacle's cross-section in the track frame.
-        const auto c = working_.clearance({q.y(), q.z()});
-        if (c.plain_m < zone) zone = c.plain_m, zone_act = c.actuator;
-        zone_now = std::min(zone_now, posed_.clearance({q.y(), q.z()}).plain_m);
+        if (q.clearance_working_m < zone) zone = q.clearance_working_m, zone_act = q.actuator_working;
+        zone_now = std::min(zone_now, now);
       }
-      if (at_arm) {
-        const auto c = posed_.clearance({v.y(), v.z()});
-        if (c.plain_m < arm) arm = c.plain_m, arm_act = c.actuator;
-      }
+      if (at_arm && now < arm) arm = now, arm_act = posed_.clearance(q.yz_m).actuator;
     }
     st.in_zone = std::isfinite(zone);
     st.clearance_zone_m = st.in_zone ? zone : 0.0;

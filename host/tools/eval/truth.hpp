@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -38,15 +39,23 @@ struct TruthObstacle {
   bool in_detection_width = false;      // within the angular span of the antennas
   bool compact = false;                 // no extent above 1 m: position, size and volume are scored
   bool recess = false;                  // a niche: the lining steps away, nothing can intrude
-  // Surface points (track frame), thinned to distinct cross-section positions per 2 cm along the
-  // track: what the clearances are computed over.
-  std::vector<Eigen::Vector3d> surface;
+  // Its surface as the envelope sees it: the envelope is swept along the track, so a clearance depends
+  // only on the cross-section position; each distinct (y, z) (2 mm apart) is kept once with the span of
+  // chainage it occupies and its clearance at the working position.
+  struct ProfilePoint {
+    Eigen::Vector2d yz_m;
+    double s_min_m, s_max_m;
+    double clearance_working_m;
+    int actuator_working;
+  };
+  std::vector<ProfilePoint> profile;
 };
 
 // The instant-by-instant truth of one obstacle (see proto/sim_truth_obstacle.lcm).
 struct ObstacleState {
   int32_t id = 0;
   double distance_ahead_m = 0;
+  double threat_ahead_m = INFINITY;  // to its nearest point intruding into the inflated envelope (working position)
   bool in_zone = false;
   double clearance_zone_m = 0;      // its part in the zone, arm at the working position
   double clearance_zone_now_m = 0;  // ... with the arm as it is
@@ -95,7 +104,13 @@ class TruthModel {
   envelope::ArmEnvelope working_;   // retraction 0
   envelope::ArmEnvelope posed_;     // as the arm is
   double width_min_deg_ = 0, width_max_deg_ = 0;
-  std::map<int32_t, std::unique_ptr<TruthObstacle>> known_;
+  struct Known {
+    std::unique_ptr<TruthObstacle> truth;
+    std::array<int32_t, 4> posed_for{};   // the retraction posed_clearance was computed for
+    bool posed_valid = false;
+    std::vector<double> posed_clearance;  // per profile point, at that retraction
+  };
+  std::map<int32_t, Known> known_;
 };
 
 }  // namespace tg::eval

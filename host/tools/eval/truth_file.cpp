@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 
 namespace tg::eval {
@@ -146,6 +147,7 @@ json sample_json(const TruthSample& s) {
   for (const auto& o : s.obstacles) {
     obs.push_back({{"id", o.id},
                    {"distance_ahead_m", o.distance_ahead_m},
+                   {"threat_ahead_m", std::isfinite(o.threat_ahead_m) ? json(o.threat_ahead_m) : json(nullptr)},
                    {"in_zone", o.in_zone},
                    {"clearance_zone_m", o.clearance_zone_m},
                    {"clearance_zone_now_m", o.clearance_zone_now_m},
@@ -232,6 +234,7 @@ TruthRecord read_truth_file(const std::string& path) {
           ObstacleState st;
           st.id = o.at("id");
           st.distance_ahead_m = o.at("distance_ahead_m");
+          st.threat_ahead_m = o.at("threat_ahead_m").is_null() ? INFINITY : o.at("threat_ahead_m").get<double>();
           st.in_zone = o.at("in_zone");
           st.clearance_zone_m = o.at("clearance_zone_m");
           st.clearance_zone_now_m = o.at("clearance_zone_now_m");
@@ -280,6 +283,7 @@ tg::sim_truth to_message(const TruthSample& s, const std::map<int32_t, int8_t>& 
     const auto c = class_of.find(o.id);
     t.obstacle_class = c == class_of.end() ? 0 : c->second;
     t.distance_ahead_mm = mm(o.distance_ahead_m);
+    t.threat_ahead_mm = std::isfinite(o.threat_ahead_m) ? mm(o.threat_ahead_m) : std::numeric_limits<int32_t>::max();
     t.in_zone = o.in_zone;
     t.clearance_zone_mm = mm(o.clearance_zone_m);
     t.clearance_zone_now_mm = mm(o.clearance_zone_now_m);

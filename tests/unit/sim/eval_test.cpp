@@ -126,7 +126,15 @@ TEST(TruthFile, RoundTripsEveryRecord) {
 
 TEST(TruthFile, AFullSimTruthMessageFitsOneDatagram) {
   TruthSample s;
-  for (int i = 0; i < 300; ++i) s.obstacles.push_back({i, 1.0 * i, true, -0.1, 0.0, false, 0, 2, {1, 2, 3}});
+  for (int i = 0; i < 300; ++i) {
+    ObstacleState o;
+    o.id = i;
+    o.distance_ahead_m = o.threat_ahead_m = 1.0 * i;
+    o.in_zone = true;
+    o.clearance_zone_m = -0.1;
+    o.actuator = 2;
+    s.obstacles.push_back(o);
+  }
   const tg::sim_truth m = to_message(s, {});
   EXPECT_EQ(m.nobstacles, tg::sim_truth::MAX_OBSTACLES);
   EXPECT_EQ(m.dropped, 100);

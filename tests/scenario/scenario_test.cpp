@@ -1,0 +1,139 @@
+// Scenario tests: each scenario of this folder through the real system (heads, host, arm controller,
+// ground truth, logger, scorer; see runner.hpp), asserting the requirement-table figures the current
+// pipeline meets. Figures it does not meet yet are in README.md ("Known shortfalls"), measured; the
+// full table of every run is printed, and its files stay in the run's directory.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "tests/scenario/runner.hpp"
+#include "tests/support/test_env.hpp"
+
+namespace tg::scenario {
+namespace {
+
+RunResult run(const std::string& file, double duration_s, int port) {
+  RunSpec spec;
+  spec.name = file;
+  spec.scenario = test::source("tests/scenario/" + file + ".yaml");
+  spec.duration_s = duration_s;
+  spec.modbus_port = port;
+  RunResult r = run_scenario(spec);
+  std::printf("---- %s (%.1f s wall, files in %s; CPU %s)\n%s\n", file.c_str(), r.wall_s, r.dir.c_str(), r.cpu.c_str(), r.table.c_str());
+  return r;
+}
+
+const nlohmann::json& obstacle(const RunResult& r, int64_t id) {
+  for (const auto& o : r.score["obstacles"])
+    if (o["id"] == id) return o;
+  static const nlohmann::json none = nlohmann::json::object();
+  ADD_FAILURE() << "obstacle " << id << " never entered the zone";
+  return none;
+}
+
+double number(const nlohmann::json& j, const char* key) {
+  return j.contains(key) && j[key].is_number() ? j[key].get<double>() : NAN;
+}
+
+std::string pass(const RunResult& r, const std::string& requirement_start) {
+  const auto* row = requirement(r.score, requirement_start);
+  return row ? (*row)["pass"].get<std::string>() : "missing row";
+}
+
+// Skips when a tool is missing; fails when the run did not complete; checks that the host processed
+// the frames (two heads at 10 Hz), so that a host that could not keep up does not pass as slow.
+#define REQUIRE_RUN(r, duration_s)                                                                      \
+  do {                                                                                                  \
+    if (!(r).ok && (r).why.find("not installed") != std::string::npos) GTEST_SKIP() << (r).why;        \
+    ASSERT_TRUE((r).ok) << (r).why;                                                                     \
+    EXPECT_GT((r).score["cycles"].get<double>(), 0.85 * 20 * (duration_s - 1.5)) << "host cycles missing"; \
+  } while (0)
+
+// An obstacle warned while its intruding part was at least `metres` ahead.
+#define EXPECT_WARNED_AT_LEAST(r, id, metres)                                               \
+  do {                                                                                      \
+    const auto& o_ = obstacle(r, id);                                                       \
+    EXPECT_TRUE(o_.value("warned", false)) << "obstacle " << (id) << " not warned";        \
+    EXPECT_GE(number(o_, "first_warning_m"), metres) << "obstacle " << (id) << " warned late"; \
+  } while (0)
+
+TEST(Scenario, RaisedObjects) {
+  const double d = 15.0;
+  const auto r = run("raised_objects", d, 15021);
+  REQUIRE_RUN(r, d);
+  // The three that intrude are warned 3-20 m ahead; the wide ones from 15 m on.
+  EXPECT_EQ(pass(r, "raised objects, cables intruding"), "yes");
+  EXPECT_WARNED_AT_LEAST(r, 2, 3.0);
+  EXPECT_WARNED_AT_LEAST(r, 3, 15.0);
+  EXPECT_WARNED_AT_LEAST(r, 6, 15.0);
+  EXPECT_EQ(pass(r, "no collision"), "yes");
+  for (int id : {3, 6}) {
+    EXPECT_LE(number(obstacle(r, id), "position_error_m"), 0.10) << id;
+    EXPECT_LE(std::abs(number(obstacle(r, id), "clearance_error_m")), 0.06) << id;
+  }
+  EXPECT_EQ(r.score["false_alarms"].get<int>(), 0);
+}
+
+TEST(Scenario, Cables) {
+  const double d = 20.0;
+  const auto r = run("cables", d, 15022);
+  REQUIRE_RUN(r, d);
+  EXPECT_WARNED_AT_LEAST(r, 3, 15.0);  // 50 mm, 110 mm proud: inside antenna 3
+  EXPECT_EQ(pass(r, "special cables"), "yes");
+  EXPECT_LE(std::abs(number(obstacle(r, 3), "clearance_error_m")), 0.04);
+  EXPECT_EQ(pass(r, "no collision"), "yes");
+  EXPECT_EQ(r.score["false_alarms"].get<int>(), 0);
+}
+
+TEST(Scenario, CatenaryFrames) {
+  const double d = 14.0;
+  const auto r = run("catenary_frames", d, 15023);
+  REQUIRE_RUN(r, d);
+  EXPECT_WARNED_AT_LEAST(r, 1, 15.0);
+  EXPECT_WARNED_AT_LEAST(r, 2, 15.0);
+  EXPECT_EQ(r.score["false_alarms"].get<int>(), 0);
+}
+
+TEST(Scenario, AnchorSection) {
+  const double d = 14.0;
+  const auto r = run("anchor_section", d, 15024);
+  REQUIRE_RUN(r, d);
+  EXPECT_WARNED_AT_LEAST(r, 1, 3.0);
+}
+
+TEST(Scenario, CrossSectionChanges) {
+  const double d = 18.0;
+  const auto r = run("cross_section_changes", d, 15025);
+  REQUIRE_RUN(r, d);
+  // The 50 mm transition is seen well ahead; the niche (the lining steps away) is never warned; the
+  // 120 mm narrowing is.
+  EXPECT_TRUE(obstacle(r, 1).value("detected", false));
+  EXPECT_GE(number(obstacle(r, 1), "first_detection_m"), 10.0);
+  EXPECT_FALSE(obstacle(r, 2).value("warned", true));
+  EXPECT_WARNED_AT_LEAST(r, 3, 3.0);
+  EXPECT_EQ(pass(r, "no collision"), "yes");
+  EXPECT_EQ(r.score["false_alarms"].get<int>(), 0);
+}
+
+TEST(Scenario, CleanTunnel) {
+  const double d = 20.0;
+  const auto r = run("clean_tunnel", d, 15026);
+  REQUIRE_RUN(r, d);
+  EXPECT_TRUE(r.score["obstacles"].empty());
+  EXPECT_EQ(r.score["false_alarms"].get<int>(), 0) << "a warning in a tunnel with nothing in it";
+}
+
+TEST(Scenario, MixedShort) {
+  const double d = 40.0;
+  const auto r = run("mixed_short", d, 15027);
+  REQUIRE_RUN(r, d);
+  EXPECT_EQ(pass(r, "anchor sections, catenary frames, cross-section changes"), "yes");
+  EXPECT_EQ(pass(r, "raised objects, cables intruding"), "yes");
+  EXPECT_EQ(pass(r, "raised objects >= 5 mm"), "yes");
+  EXPECT_LE(number(obstacle(r, 1000000002), "position_error_m"), 0.05);  // a 15 mm bracket, 93 mm proud
+  EXPECT_LE(r.score["false_alarms"].get<int>(), 1);
+}
+
+}  // namespace
+}  // namespace tg::scenario
