@@ -30,8 +30,7 @@ double noise3(const Eigen::Vector3d& q, uint64_t seed) { return 0.5 + 0.5 * valu
 Eigen::Vector3d lining_colour(const Eigen::Vector3d& track, double joint_spacing_m) {
   const double coarse = noise3(track / 1.7, 11), mid = noise3(track / 0.35, 12), fine = noise3(track / 0.06, 13);
   double grey = 0.46 + 0.14 * (coarse - 0.5) + 0.10 * (mid - 0.5) + 0.08 * (fine - 0.5);
-  const double stain = noise3(Eigen::Vector3d(track.x() / 4.0, track.y() / 0.8, track.z() / 3.0), 14);
-  if (stain > 0.72) grey *= 1.0 - 1.6 * (stain - 0.72);
+  if (coarse > 0.78) grey *= 1.0 - 1.6 * (coarse - 0.78);  // water stains where the coarse grain is darkest
   if (joint_spacing_m > 0) {
     double u = std::fmod(track.x(), joint_spacing_m);
     if (u < 0) u += joint_spacing_m;
@@ -59,8 +58,17 @@ Eigen::Vector2d undistort(const Eigen::Vector2d& d, const std::array<double, 5>&
   return p;
 }
 
-uint8_t encode(double linear) {  // sRGB-like gamma, 8 bit
-  return static_cast<uint8_t>(std::clamp(std::pow(std::clamp(linear, 0.0, 1.0), 1.0 / 2.2) * 255.0 + 0.5, 0.0, 255.0));
+// Linear light to an 8-bit value through a 2.2 gamma, by table (std::pow per pixel and channel
+// would cost more than the ray cast).
+double encode(double linear) {
+  static const std::array<float, 4097> table = [] {
+    std::array<float, 4097> t{};
+    for (size_t i = 0; i < t.size(); ++i) t[i] = static_cast<float>(std::pow(static_cast<double>(i) / 4096.0, 1.0 / 2.2) * 255.0);
+    return t;
+  }();
+  const double x = std::clamp(linear, 0.0, 1.0) * 4096.0;
+  const auto i = std::min<size_t>(static_cast<size_t>(x), 4095);
+  return table[i] + (x - static_cast<double>(i)) * (table[i + 1] - table[i]);
 }
 
 }  // namespace
@@ -171,7 +179,7 @@ camera::CameraFrame SimCamera::render(int64_t n) {
       colour = albedo * light;
     }
     for (int c = 0; c < 3; ++c) {
-      const double dn = encode(colour[c]) + config_.noise_dn * gauss();
+      const double dn = encode(colour[c]) + (config_.noise_dn > 0 ? config_.noise_dn * gauss() : 0.0);
       f.data[3 * i + static_cast<size_t>(c)] = static_cast<uint8_t>(std::clamp(dn + 0.5, 0.0, 255.0));
     }
   }

@@ -2,7 +2,7 @@
 // whether that is real time for 8 heads x 240,000 points/s; also the camera's render time and the
 // scan pattern's coverage and density against the Horizon's figures.
 //
-//   tg-bench-sim [--config-dir deploy/config/full-rig] [--seconds 3] [--skip-s 0] [--camera-frames 5]
+//   tg-bench-sim [--config-dir deploy/config/full-rig] [--seconds 3] [--skip-s 0] [--camera-frames 5] [--camera-ppm F]
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -62,10 +62,12 @@ int run(int argc, char** argv) {
   std::string dir = std::string(TG_SOURCE_DIR) + "/deploy/config/full-rig";
   double seconds = 3.0, skip_s = 0.0;
   int camera_frames = 5;
+  std::string camera_ppm;
   app.add_option("--config-dir", dir, "folder with scenario.yaml and head-*.yaml");
   app.add_option("--seconds", seconds, "simulated seconds per head");
   app.add_option("--skip-s", skip_s, "start this many simulated seconds into the run");
   app.add_option("--camera-frames", camera_frames, "camera frames to render (0: none)");
+  app.add_option("--camera-ppm", camera_ppm, "write the last camera frame to this file (binary PPM)");
   CLI11_PARSE(app, argc, argv);
 
   sim::Scenario scenario = sim::load_scenario(dir + "/scenario.yaml");
@@ -124,6 +126,14 @@ int run(int argc, char** argv) {
     const double per = (thread_cpu_s() - t0) / camera_frames;
     std::printf("camera %dx%d: %.1f ms per frame per core; %.1f fps per core\n", cam.config().width_px, cam.config().height_px,
                 per * 1e3, 1.0 / per);
+    if (!camera_ppm.empty()) {
+      const auto f = cam.render(camera_frames);
+      std::FILE* out = std::fopen(camera_ppm.c_str(), "wb");
+      if (out == nullptr) return 1;
+      std::fprintf(out, "P6\n%d %d\n255\n", f.width_px, f.height_px);
+      std::fwrite(f.data.data(), 1, f.data.size(), out);
+      std::fclose(out);
+    }
   }
   return 0;
 }
