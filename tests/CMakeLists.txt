@@ -31,18 +31,29 @@ function(tg_add_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
+  # gtest_discover_tests flattens PROPERTIES, so a second label would be read as a property name:
+  # the first label goes to each test, the others to the directory (CMake gives a directory's labels
+  # to every test in it).
+  set(labels "")
+  if(ARG_LABELS)
+    set(extra_labels ${ARG_LABELS})
+    list(POP_FRONT extra_labels labels)
+    if(extra_labels)
+      set_property(DIRECTORY APPEND PROPERTY LABELS ${extra_labels})
+    endif()
+  endif()
   if(ARG_NETNS)
     # Every discovered test runs through the namespace wrapper (gtest_discover_tests reads this).
     set_property(TARGET ${name} PROPERTY CROSSCOMPILING_EMULATOR "${TG_NETNS_WRAPPER}")
     gtest_discover_tests(${name}
       EXTRA_ARGS ""
       DISCOVERY_TIMEOUT 30
-      PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} SKIP_RETURN_CODE ${TG_SKIP_CODE}
+      PROPERTIES LABELS "${labels}" TIMEOUT ${ARG_TIMEOUT} SKIP_RETURN_CODE ${TG_SKIP_CODE}
                  RUN_SERIAL TRUE
       TEST_LIST ${name}_tests)
   else()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30
-      PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT} SKIP_RETURN_CODE ${TG_SKIP_CODE})
+      PROPERTIES LABELS "${labels}" TIMEOUT ${ARG_TIMEOUT} SKIP_RETURN_CODE ${TG_SKIP_CODE})
   endif()
 endfunction()
 

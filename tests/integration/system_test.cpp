@@ -10,6 +10,7 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <thread>
 
 #include "common/bus.hpp"
@@ -23,6 +24,8 @@ namespace {
 
 using nlohmann::json;
 using namespace std::chrono_literals;
+
+bool running(const json& j) { return !j["failsafe"].get<bool>(); }
 
 struct System {
   SystemFiles files;
@@ -50,6 +53,18 @@ struct System {
     for (const auto& l : lines(files.journal)) out.push_back(json::parse(l));
     return out;
   }
+  // Waits until a journal line from index `from` on satisfies pred.
+  bool wait_journal(const std::function<bool(const json&)>& pred, std::chrono::milliseconds timeout,
+                    size_t from = 0) const {
+    return test::wait_until(
+        [&] {
+          const auto j = journal();
+          for (size_t i = from; i < j.size(); ++i)
+            if (pred(j[i])) return true;
+          return false;
+        },
+        timeout);
+  }
   std::string logs() const {
     return "--- host stderr:\n" + host->err() + "\n--- arm stderr:\n" + arm->err() + "\n--- F1 stderr:\n" + f1->err();
   }
@@ -58,24 +73,11 @@ struct System {
 TEST(System, ScriptedObstacleGivesTheExpectedCommandAndAKilledHeadTheFailsafe) {
   System sys("system", 1502);
   // The host leaves the start-up fail-safe once every head, odometry and the arm have been heard.
-  ASSERT_TRUE(test::wait_until(
-      [&] {
-        for (const auto& j : sys.journal())
-          if (!j["failsafe"].get<bool>()) return true;
-        return false;
-      },
-      10s))
-      << sys.logs();
+  ASSERT_TRUE(sys.wait_journal(running, 10s)) << sys.logs();
   // The bracket (140 mm proud of the lining, 10 m ahead at 10 km/h) sits 40 mm inside antenna 2's
   // working envelope: the host must command antenna 2 to retract by the intrusion plus the 30 mm
   // margin (70 mm), and nothing else.
-  ASSERT_TRUE(test::wait_until(
-      [&] {
-        for (const auto& j : sys.journal())
-          if (!j["failsafe"].get<bool>() && j["retraction_mm"][2].get<int>() > 0) return true;
-        return false;
-      },
-      10s))
+  ASSERT_TRUE(sys.wait_journal([](const json& j) { return running(j) && j["retraction_mm"][2].get<int>() > 0; }, 10s))
       << sys.logs();
   std::this_thread::sleep_for(2s);  // let the estimate settle while the obstacle comes closer
   int max_antenna2 = 0, max_others = 0;
@@ -113,18 +115,13 @@ TEST(System, ScriptedObstacleGivesTheExpectedCommandAndAKilledHeadTheFailsafe) {
   const int64_t killed_ns = clock::monotonic_ns();
   sys.f2->signal(SIGKILL);
   json failsafe;
-  ASSERT_TRUE(test::wait_until(
-      [&] {
-        const auto j = sys.journal();
-        for (size_t i = before; i < j.size(); ++i) {
-          if (j[i]["failsafe"].get<bool>() && j[i]["monotonic_ns"].get<int64_t>() > killed_ns) {
-            failsafe = j[i];
-            return true;
-          }
-        }
-        return false;
+  ASSERT_TRUE(sys.wait_journal(
+      [&](const json& j) {
+        if (running(j) || j["monotonic_ns"].get<int64_t>() <= killed_ns) return false;
+        failsafe = j;
+        return true;
       },
-      5s))
+      5s, before))
       << sys.logs();
   const double delay_ms = static_cast<double>(failsafe["monotonic_ns"].get<int64_t>() - killed_ns) / 1e6;
   std::printf("fail-safe reached the arm controller %.0f ms after head F2 was killed (target: 300 ms)\n", delay_ms);
@@ -143,14 +140,7 @@ TEST(System, ScriptedObstacleGivesTheExpectedCommandAndAKilledHeadTheFailsafe) {
 
 TEST(System, KilledHostLetsTheArmControllerRetractOnItsOwn) {
   System sys("watchdog", 1503);
-  ASSERT_TRUE(test::wait_until(
-      [&] {
-        for (const auto& j : sys.journal())
-          if (!j["failsafe"].get<bool>()) return true;
-        return false;
-      },
-      10s))
-      << sys.logs();
+  ASSERT_TRUE(sys.wait_journal(running, 10s)) << sys.logs();
   sys.host->signal(SIGKILL);
   sys.host->wait(2s);
   std::this_thread::sleep_for(4s);  // watchdog 500 ms + travel at 300 mm/s over up to 1000 mm
@@ -162,32 +152,25 @@ TEST(System, KilledHostLetsTheArmControllerRetractOnItsOwn) {
 
 TEST(System, LostOrSlowArmLinkGivesTheFailsafeThenRecovers) {
   System sys("link", 1505);
-  auto has = [&](size_t from, auto pred) {
-    const auto j = sys.journal();
-    for (size_t i = from; i < j.size(); ++i)
-      if (pred(j[i])) return true;
-    return false;
-  };
-  auto running = [](const json& j) { return !j["failsafe"].get<bool>(); };
   auto stale = [](const json& j) {
     return j["failsafe"].get<bool>() && (j["failsafe_reasons"].get<int>() & modbus_map::kReasonInputStale) != 0;
   };
-  ASSERT_TRUE(test::wait_until([&] { return has(0, running); }, 10s)) << sys.logs();
+  ASSERT_TRUE(sys.wait_journal(running, 10s)) << sys.logs();
   // The controller vanishes for 1.5 s: the host reconnects with backoff; the first command after
   // the link is back is the fail-safe (arm state stale), then normal commands resume.
   size_t mark = sys.journal().size();
   std::ofstream(sys.files.control) << "drop 1500\n";
-  ASSERT_TRUE(test::wait_until([&] { return has(mark, stale); }, 8s)) << sys.logs();
+  ASSERT_TRUE(sys.wait_journal(stale, 8s, mark)) << sys.logs();
   mark = sys.journal().size();
-  ASSERT_TRUE(test::wait_until([&] { return has(mark, running); }, 8s)) << sys.logs();
+  ASSERT_TRUE(sys.wait_journal(running, 8s, mark)) << sys.logs();
   // A controller that answers later than the 100 ms response timeout is as good as gone.
   mark = sys.journal().size();
   std::ofstream(sys.files.control) << "delay 250\n";
   std::this_thread::sleep_for(2s);
   std::ofstream(sys.files.control) << "delay 0\n";
-  ASSERT_TRUE(test::wait_until([&] { return has(mark, stale); }, 8s)) << sys.logs();
+  ASSERT_TRUE(sys.wait_journal(stale, 8s, mark)) << sys.logs();
   mark = sys.journal().size();
-  ASSERT_TRUE(test::wait_until([&] { return has(mark, running); }, 8s)) << sys.logs();
+  ASSERT_TRUE(sys.wait_journal(running, 8s, mark)) << sys.logs();
   EXPECT_EQ(sys.host->stop(), 0);
   const json summary = json::parse(test::read_file(sys.files.host_summary));
   EXPECT_GE(summary["modbus"]["connects"].get<int>(), 3) << summary.dump();
