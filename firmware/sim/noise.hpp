@@ -1,6 +1,7 @@
-// Smooth value noise on a unit lattice, for the lining's relief and texture: deterministic (a pure
-// function of the point and the seed), without period along the track (x is hashed in full), and
-// cheap enough to evaluate at every LiDAR return. Header only.
+// Deterministic randomness for the simulator: the splitmix64 mixer (seeds of frames, blocks, pixels)
+// and smooth value noise on a unit lattice for the lining's relief and texture, a pure function of
+// the point and the seed, without period along the track (x is hashed in full), and cheap enough to
+// evaluate at every LiDAR return. Header only.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,14 +12,15 @@
 
 namespace tg::sim {
 
-namespace noise_detail {
-
-inline uint64_t mix(uint64_t x) {  // splitmix64 finaliser
+// splitmix64's finaliser: a well-mixed 64-bit value of any 64-bit input.
+inline uint64_t mix64(uint64_t x) {
   x += 0x9e3779b97f4a7c15ull;
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
   return x ^ (x >> 31);
 }
+
+namespace noise_detail {
 
 struct Table {
   std::array<uint16_t, 1024> perm;
@@ -31,11 +33,11 @@ inline const Table& table() {
     uint64_t s = 0x1234567ull;
     for (int i = 0; i < 1024; ++i) tt.perm[static_cast<size_t>(i)] = static_cast<uint16_t>(i);
     for (int i = 1023; i > 0; --i) {  // Fisher-Yates with splitmix
-      s = mix(s);
+      s = mix64(s);
       std::swap(tt.perm[static_cast<size_t>(i)], tt.perm[static_cast<size_t>(s % static_cast<uint64_t>(i + 1))]);
     }
     for (auto& v : tt.value) {
-      s = mix(s);
+      s = mix64(s);
       v = static_cast<float>(static_cast<double>(s >> 11) * (2.0 / 9007199254740992.0) - 1.0);
     }
     return tt;
@@ -56,7 +58,7 @@ inline double value_noise(const Eigen::Vector3d& q, uint64_t seed) {
   const auto iy = static_cast<uint64_t>(static_cast<int64_t>(fy)), iz = static_cast<uint64_t>(static_cast<int64_t>(fz));
   double acc = 0;
   for (int dx = 0; dx < 2; ++dx) {
-    const uint64_t hx = noise_detail::mix(static_cast<uint64_t>(ix + dx) ^ (seed * 0x9e3779b97f4a7c15ull));
+    const uint64_t hx = mix64(static_cast<uint64_t>(ix + dx) ^ (seed * 0x9e3779b97f4a7c15ull));
     const double ax = dx ? wx : 1 - wx;
     for (int dy = 0; dy < 2; ++dy) {
       const uint64_t hy = t.perm[(hx + iy + static_cast<uint64_t>(dy)) & 1023];

@@ -4,18 +4,12 @@
 #include <cmath>
 #include <random>
 
+#include "firmware/sim/noise.hpp"
 #include "firmware/sim/obstacle_builders.hpp"
 #include "firmware/sim/tunnel_world.hpp"
 
 namespace tg::sim {
 namespace {
-
-uint64_t mix(uint64_t x) {  // splitmix64 finaliser
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
 
 class Draw {
  public:
@@ -38,7 +32,7 @@ std::vector<Obstacle> generate_block(const GeneratorConfig& c, const CrossSectio
   const double b1 = std::min({static_cast<double>(block + 1) * c.block_m, c.to_m, tunnel_length_m});
   if (b1 - b0 < 1.0) return out;
   const double km = (b1 - b0) / 1000.0;
-  Draw draw(mix(c.seed ^ mix(static_cast<uint64_t>(block) + 0x51ed27ull)));
+  Draw draw(mix64(c.seed ^ mix64(static_cast<uint64_t>(block) + 0x51ed27ull)));
   int32_t next = kGeneratedIdBase + static_cast<int32_t>(block) * 1000;
 
   auto free_of_overlap = [&](const Obstacle& o) {

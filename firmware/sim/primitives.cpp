@@ -295,6 +295,16 @@ double volume_m3(const Primitive& p) {
   return 0.0;
 }
 
+Eigen::Matrix3d primitive_axes(const Primitive& p) {
+  switch (p.shape) {
+    case ObstacleShape::kBox:
+    case ObstacleShape::kRecess: return roll_matrix(p.roll_rad);
+    case ObstacleShape::kCylinder: return frame_with_x((p.p1 - p.p0).normalized());
+    case ObstacleShape::kArchBand: break;
+  }
+  return Eigen::Matrix3d::Identity();
+}
+
 // ---- Placement and ray casting ----------------------------------------------------------------------
 
 PlacedPrimitive place(const Primitive& p, int32_t obstacle_id, uint8_t reflectivity, const Alignment& alignment,

@@ -91,6 +91,9 @@ std::vector<Eigen::Vector3d> surface_samples(const Primitive& p, double spacing_
 std::vector<Eigen::Vector3d> volume_samples(const Primitive& p, int n);
 // Analytic volume of the whole primitive, m^3.
 double volume_m3(const Primitive& p);
+// The primitive's own axes in the track frame (box, recess: rolled about x; round bar: x along its
+// axis); identity for an arch band.
+Eigen::Matrix3d primitive_axes(const Primitive& p);
 
 // ---- Placed in a local Cartesian frame, for ray casting ------------------------------------------
 

@@ -14,15 +14,6 @@ namespace {
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
-uint64_t hash(int64_t a, int64_t b, int64_t c, uint64_t seed) {
-  uint64_t h = seed ^ 0x243f6a8885a308d3ull;
-  for (int64_t v : {a, b, c}) {
-    h ^= static_cast<uint64_t>(v) + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
-    h = (h ^ (h >> 31)) * 0xbf58476d1ce4e5b9ull;
-  }
-  return h ^ (h >> 29);
-}
-
 // Value noise brought to [0, 1].
 double noise3(const Eigen::Vector3d& q, uint64_t seed) { return 0.5 + 0.5 * value_noise(q, seed); }
 
@@ -148,7 +139,7 @@ camera::CameraFrame SimCamera::render(int64_t n) {
   const Eigen::Matrix3d rot = local_from_camera.linear();
   const Eigen::Vector3d origin = local_from_camera.translation();
   const double joint = world_.lining().joint_spacing_m;
-  uint64_t rng = hash(n, static_cast<int64_t>(config_.seed), 7, 99) | 1;
+  uint64_t rng = mix64(config_.seed ^ mix64(static_cast<uint64_t>(n) + 99)) | 1;
   auto gauss = [&rng] {  // sum of 4 uniforms: close enough to normal for pixel noise
     double acc = 0;
     for (int i = 0; i < 4; ++i) {

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "common/config.hpp"
+#include "firmware/sim/noise.hpp"
 
 namespace tg::sim {
 namespace {
@@ -15,13 +16,6 @@ namespace {
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 constexpr int kPoseKnots = 64;             // poses per frame, interpolated between (train motion within a frame)
 constexpr double kReferenceEnergy = 0.8 / (20.0 * 20.0);  // an 80 % target at 20 m: where range_sigma_m holds
-
-uint64_t mix(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
 
 // Fast noise: a xorshift generator and a table of standard normal samples.
 class Noise {
@@ -127,7 +121,7 @@ lidar::LidarFrame SimLidar::frame(int64_t n) {
   f.duration_ns = static_cast<int32_t>(frame_start_ns(n + 1) - f.start_ns);
   const auto per_frame = static_cast<size_t>(std::llround(config_.points_per_s / config_.frame_rate_hz));
   f.points.reserve(config_.return_mode == ReturnMode::kDual ? 2 * per_frame : per_frame);
-  Noise noise(mix(config_.seed * 0x100000001b3ull ^ mix(static_cast<uint64_t>(n))));
+  Noise noise(mix64(config_.seed * 0x100000001b3ull ^ mix64(static_cast<uint64_t>(n))));
 
   // The train's chainage through the frame, and the part of the world the frame can see.
   std::array<double, kPoseKnots + 1> chainage{};

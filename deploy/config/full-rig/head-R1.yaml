@@ -1,6 +1,6 @@
 # Sensor head R1 of the full rig (4 heads per end, reference rig): end B, far field, left half of the vault seen travelling in reverse
 head_id: R1
-scenario: scenario.yaml
+scenario: ../scenarios/generated_10km.yaml
 lidar:
   driver: sim
   mount: {xyz_m: [-1.0, -0.6, 4.5], rpy_deg: [0, -20, 165]}

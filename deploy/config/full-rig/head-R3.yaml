@@ -1,6 +1,6 @@
 # Sensor head R3 of the full rig (4 heads per end, reference rig): end B, near field, left
 head_id: R3
-scenario: scenario.yaml
+scenario: ../scenarios/generated_10km.yaml
 lidar:
   driver: sim
   mount: {xyz_m: [-1.0, -0.6, 4.5], rpy_deg: [0, -42, 155]}

@@ -25,19 +25,6 @@ double boundary_distance(const std::vector<Eigen::Vector2d>& poly, const Eigen::
   return best;
 }
 
-// The primitive's own axes, when it has them (boxes, round bars).
-Eigen::Matrix3d own_axes(const sim::Primitive& p) {
-  if (p.shape == sim::ObstacleShape::kCylinder) {
-    const Eigen::Vector3d u = (p.p1 - p.p0).normalized();
-    const Eigen::Vector3d helper = std::abs(u.z()) < 0.9 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitY();
-    const Eigen::Vector3d v = helper.cross(u).normalized();
-    Eigen::Matrix3d m;
-    m << u, v, u.cross(v);
-    return m;
-  }
-  return Eigen::AngleAxisd(p.roll_rad, Eigen::Vector3d::UnitX()).toRotationMatrix();
-}
-
 }  // namespace
 
 TruthModel::TruthModel(const sim::TunnelWorld& world, const sim::ConstantSpeedMotion& motion, envelope::EnvelopeConfig envelope)
@@ -131,7 +118,7 @@ TruthObstacle TruthModel::describe(const sim::Obstacle& o) const {
   // the principal axes of its volume.
   Eigen::Matrix3d axes;
   if (t.parts.size() == 1 && t.parts[0].shape != sim::ObstacleShape::kArchBand) {
-    axes = own_axes(t.parts[0]);
+    axes = sim::primitive_axes(t.parts[0]);
   } else {
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     for (size_t i = 0; i < inside.size(); ++i) cov += weight[i] * (inside[i] - t.centroid_m) * (inside[i] - t.centroid_m).transpose();

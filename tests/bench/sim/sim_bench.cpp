@@ -63,16 +63,13 @@ int run(int argc, char** argv) {
   double seconds = 3.0, skip_s = 0.0;
   int camera_frames = 5;
   std::string camera_ppm;
-  app.add_option("--config-dir", dir, "folder with scenario.yaml and head-*.yaml");
+  app.add_option("--config-dir", dir, "folder with the rig's head-*.yaml (their scenario is the world)");
   app.add_option("--seconds", seconds, "simulated seconds per head");
   app.add_option("--skip-s", skip_s, "start this many simulated seconds into the run");
   app.add_option("--camera-frames", camera_frames, "camera frames to render (0: none)");
   app.add_option("--camera-ppm", camera_ppm, "write the last camera frame to this file (binary PPM)");
   CLI11_PARSE(app, argc, argv);
 
-  sim::Scenario scenario = sim::load_scenario(dir + "/scenario.yaml");
-  scenario.motion.epoch_ns = 0;
-  const sim::TunnelWorld world(scenario.world_config());
   std::vector<head::HeadConfig> heads;
   std::set<std::string> files;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
@@ -80,10 +77,13 @@ int run(int argc, char** argv) {
     if (name.rfind("head-", 0) == 0 && e.path().extension() == ".yaml") files.insert(e.path().string());
   }
   for (const auto& f : files) heads.push_back(head::load_head_config(f));
-  if (heads.empty()) {
-    std::fprintf(stderr, "no head-*.yaml in %s\n", dir.c_str());
+  if (heads.empty() || heads.front().scenario_path.empty()) {
+    std::fprintf(stderr, "no head-*.yaml with a scenario in %s\n", dir.c_str());
     return 2;
   }
+  sim::Scenario scenario = sim::load_scenario(heads.front().scenario_path);  // the rig's world, as its heads name it
+  scenario.motion.epoch_ns = 0;
+  const sim::TunnelWorld world(scenario.world_config());
   std::printf("scenario '%s': %zu heads, %.1f simulated s each, from %.1f s\n", scenario.name.c_str(), heads.size(), seconds, skip_s);
 
   int64_t points = 0, beams = 0, sampled = 0, mixed = 0, lost = 0;

@@ -175,7 +175,7 @@ TEST(Generator, ATenKilometreTunnelIsMadeLazilyInBoundedMemory) {
 }
 
 TEST(Scenario, TheShippedScenariosLoad) {
-  for (const char* path : {"deploy/config/demo/scenario.yaml", "deploy/config/full-rig/scenario.yaml"}) {
+  for (const char* path : {"deploy/config/demo/scenario.yaml", "deploy/config/scenarios/generated_10km.yaml"}) {
     const std::string full = std::string(TG_SOURCE_DIR) + "/" + path;
     EXPECT_NO_THROW(load_scenario(full)) << full;
   }

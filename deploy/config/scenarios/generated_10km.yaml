@@ -1,8 +1,9 @@
-# The full rig's world: a 10 km double-track tunnel on a 8000 m left-hand curve, every obstacle
-# class generated from a seed along the whole length (block by block, as the train gets there), a
-# rough lining with a construction joint every 12 m, and a train that accelerates to the inspection
-# speed, inspects, stops, and backs up. See firmware/sim/README.md for every key.
-name: full-rig
+# A generated 10 km tunnel, the full rig's world (deploy/config/full-rig): double track on an 8000 m
+# left-hand curve, every obstacle class generated from a seed along the whole length (block by
+# block, as the train gets there), a rough lining with a construction joint every 12 m, and a train
+# that accelerates to the inspection speed, inspects, stops, and backs up. See firmware/sim/README.md
+# for every key.
+name: generated_10km
 tunnel:
   section: double_track_default
   length_m: 10000
