@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <random>
 
 namespace tg::sim {
 
@@ -19,6 +20,34 @@ inline uint64_t mix64(uint64_t x) {
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
   return x ^ (x >> 31);
 }
+
+// Fast per-frame randomness (sensor noise): a xorshift64* generator, and standard normal samples
+// from a fixed table of 65536 (cheaper than a normal distribution per point, and plenty for noise).
+class FastRandom {
+ public:
+  explicit FastRandom(uint64_t seed) : state_(seed | 1) {}
+  uint64_t next() {
+    state_ ^= state_ >> 12;
+    state_ ^= state_ << 25;
+    state_ ^= state_ >> 27;
+    return state_ * 0x2545f4914f6cdd1dull;
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }  // [0, 1)
+  double normal() { return table()[next() >> 48]; }
+
+ private:
+  static const std::array<float, 65536>& table() {
+    static const std::array<float, 65536> t = [] {
+      std::array<float, 65536> a{};
+      std::mt19937_64 g(12345);
+      std::normal_distribution<float> n(0.0f, 1.0f);
+      for (auto& v : a) v = n(g);
+      return a;
+    }();
+    return t;
+  }
+  uint64_t state_;
+};
 
 namespace noise_detail {
 

@@ -139,17 +139,7 @@ camera::CameraFrame SimCamera::render(int64_t n) {
   const Eigen::Matrix3d rot = local_from_camera.linear();
   const Eigen::Vector3d origin = local_from_camera.translation();
   const double joint = world_.lining().joint_spacing_m;
-  uint64_t rng = mix64(config_.seed ^ mix64(static_cast<uint64_t>(n) + 99)) | 1;
-  auto gauss = [&rng] {  // sum of 4 uniforms: close enough to normal for pixel noise
-    double acc = 0;
-    for (int i = 0; i < 4; ++i) {
-      rng ^= rng >> 12;
-      rng ^= rng << 25;
-      rng ^= rng >> 27;
-      acc += static_cast<double>((rng * 0x2545f4914f6cdd1dull) >> 11) * (1.0 / 9007199254740992.0);
-    }
-    return (acc - 2.0) * 1.7320508;
-  };
+  FastRandom noise(mix64(config_.seed ^ mix64(static_cast<uint64_t>(n) + 99)));
   for (size_t i = 0; i < pixel_rays_.size(); ++i) {
     const Eigen::Vector3d dir = rot * pixel_rays_[i].cast<double>();
     const auto hit = region.cast({origin, dir}, config_.max_range_m);
@@ -170,7 +160,7 @@ camera::CameraFrame SimCamera::render(int64_t n) {
       colour = albedo * light;
     }
     for (int c = 0; c < 3; ++c) {
-      const double dn = encode(colour[c]) + (config_.noise_dn > 0 ? config_.noise_dn * gauss() : 0.0);
+      const double dn = encode(colour[c]) + (config_.noise_dn > 0 ? config_.noise_dn * noise.normal() : 0.0);
       f.data[3 * i + static_cast<size_t>(c)] = static_cast<uint8_t>(std::clamp(dn + 0.5, 0.0, 255.0));
     }
   }

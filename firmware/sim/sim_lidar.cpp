@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <random>
 
 #include "common/config.hpp"
 #include "firmware/sim/noise.hpp"
@@ -16,33 +15,6 @@ namespace {
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 constexpr int kPoseKnots = 64;             // poses per frame, interpolated between (train motion within a frame)
 constexpr double kReferenceEnergy = 0.8 / (20.0 * 20.0);  // an 80 % target at 20 m: where range_sigma_m holds
-
-// Fast noise: a xorshift generator and a table of standard normal samples.
-class Noise {
- public:
-  explicit Noise(uint64_t seed) : state_(seed | 1) {}
-  uint64_t next() {
-    state_ ^= state_ >> 12;
-    state_ ^= state_ << 25;
-    state_ ^= state_ >> 27;
-    return state_ * 0x2545f4914f6cdd1dull;
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }
-  double normal() { return table()[next() >> 48]; }
-
- private:
-  static const std::array<float, 65536>& table() {
-    static const std::array<float, 65536> t = [] {
-      std::array<float, 65536> a{};
-      std::mt19937_64 g(12345);
-      std::normal_distribution<float> n(0.0f, 1.0f);
-      for (auto& v : a) v = n(g);
-      return a;
-    }();
-    return t;
-  }
-  uint64_t state_;
-};
 
 // Where the footprint is sampled: a 3 x 7 grid over the beam's ellipse in units of its half widths
 // (the cells inside it); each sample is weighted by the Gaussian beam, 1/e^2 at the edge.
@@ -121,7 +93,7 @@ lidar::LidarFrame SimLidar::frame(int64_t n) {
   f.duration_ns = static_cast<int32_t>(frame_start_ns(n + 1) - f.start_ns);
   const auto per_frame = static_cast<size_t>(std::llround(config_.points_per_s / config_.frame_rate_hz));
   f.points.reserve(config_.return_mode == ReturnMode::kDual ? 2 * per_frame : per_frame);
-  Noise noise(mix64(config_.seed * 0x100000001b3ull ^ mix64(static_cast<uint64_t>(n))));
+  FastRandom noise(mix64(config_.seed * 0x100000001b3ull ^ mix64(static_cast<uint64_t>(n))));
 
   // The train's chainage through the frame, and the part of the world the frame can see.
   std::array<double, kPoseKnots + 1> chainage{};
