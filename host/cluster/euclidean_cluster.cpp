@@ -43,6 +43,9 @@ ClusterConfig parse_cluster_config(config::Node& n) {
   c.along_tolerance_m = n.number("along_tolerance_m", {0.001, 2, "m"}, c.along_tolerance_m);
   c.min_points = static_cast<int>(n.integer("min_points", {1, 100000}, c.min_points));
   c.max_points = static_cast<int>(n.integer("max_points", {1, 100000000}, c.max_points));
+  c.min_seeds = static_cast<int>(n.integer("min_seeds", {0, 100000}, c.min_seeds));
+  c.range_scale_from_m = n.number("range_scale_from_m", {0.1, 100, "m"}, c.range_scale_from_m);
+  c.max_range_scale = n.number("max_range_scale", {1, 10}, c.max_range_scale);
   if (c.max_points < c.min_points) {
     throw config::Error(n.key_path("max_points"), std::to_string(c.max_points), "max_points >= min_points");
   }
@@ -50,14 +53,21 @@ ClusterConfig parse_cluster_config(config::Node& n) {
   return c;
 }
 
-Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterConfig& cfg) {
+float range_scale(const ClusterConfig& cfg, double ahead_m) {
+  return static_cast<float>(std::clamp(ahead_m / cfg.range_scale_from_m, 1.0, std::max(1.0, cfg.max_range_scale)));
+}
+
+Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterConfig& cfg, std::span<const uint8_t> seeds,
+                            std::span<const float> scales) {
   Clusters out;
   const size_t n = pts.size();
   out.label.assign(n, -1);
   if (n == 0) return out;
   // Scale along the track so that the metric is isotropic with the cross-track tolerance.
   const float sx = static_cast<float>(cfg.tolerance_m / cfg.along_tolerance_m);
-  const float r = static_cast<float>(cfg.tolerance_m), r2 = r * r, inv = 1.0f / r;
+  const bool scaled = !scales.empty();
+  const float kmax = scaled ? *std::max_element(scales.begin(), scales.end()) : 1.0f;
+  const float r = static_cast<float>(cfg.tolerance_m), r2 = r * r, inv = 1.0f / (r * kmax);
   std::vector<Eigen::Vector3f> q(n);
   std::vector<std::pair<uint64_t, uint32_t>> keyed(n);
   for (size_t i = 0; i < n; ++i) {
@@ -81,9 +91,17 @@ Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterC
   UnionFind uf(n);
   auto link = [&](uint32_t a_begin, uint32_t a_end, uint32_t b_begin, uint32_t b_end, bool same) {
     for (uint32_t a = a_begin; a < a_end; ++a) {
-      const Eigen::Vector3f& pa = q[keyed[a].second];
+      const uint32_t ia = keyed[a].second;
+      const Eigen::Vector3f& pa = q[ia];
       for (uint32_t b = same ? a + 1 : b_begin; b < b_end; ++b) {
-        if ((q[keyed[b].second] - pa).squaredNorm() <= r2) uf.join(keyed[a].second, keyed[b].second);
+        const uint32_t ib = keyed[b].second;
+        const float d2 = (q[ib] - pa).squaredNorm();
+        if (!scaled) {
+          if (d2 <= r2) uf.join(ia, ib);
+          continue;
+        }
+        const float k = 0.5f * (scales[ia] + scales[ib]);
+        if (d2 <= r2 * k * k) uf.join(ia, ib);
       }
     }
   };
@@ -105,12 +123,17 @@ Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterC
   }
 
   // Roots -> clusters, largest first; too small or too large are dropped.
-  std::vector<uint32_t> size(n, 0);
-  for (size_t i = 0; i < n; ++i) ++size[uf.find(static_cast<uint32_t>(i))];
+  std::vector<uint32_t> size(n, 0), seeded(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const uint32_t root = uf.find(static_cast<uint32_t>(i));
+    ++size[root];
+    seeded[root] += seeds.empty() ? 1u : (seeds[i] != 0);
+  }
+  const int min_seeds = seeds.empty() ? 0 : cfg.min_seeds;
   std::vector<uint32_t> roots;
   for (size_t i = 0; i < n; ++i) {
     if (uf.find(static_cast<uint32_t>(i)) == i && static_cast<int>(size[i]) >= cfg.min_points &&
-        static_cast<int>(size[i]) <= cfg.max_points) {
+        static_cast<int>(size[i]) <= cfg.max_points && static_cast<int>(seeded[i]) >= min_seeds) {
       roots.push_back(static_cast<uint32_t>(i));
     }
   }

@@ -27,6 +27,13 @@ struct ClusterConfig {
   double along_tolerance_m = 0.08;  // link length along the track (x / s)
   int min_points = 3;               // smaller clusters are dropped
   int max_points = 1'000'000;       // larger clusters are dropped (PCL's max_cluster_size)
+  int min_seeds = 3;                // ... and those with fewer seed points (euclidean_clusters' seeds argument)
+  // Far ahead the map's points lie further apart (fixed angular spacing): beyond this distance ahead
+  // both tolerances grow with it, up to max_range_scale times, so that a bracket 20 m ahead is one
+  // cluster and not a scatter of fragments. Near, where two cables 5 cm apart can be told apart, they
+  // stay as they are.
+  double range_scale_from_m = 8.0;
+  double max_range_scale = 2.5;
 };
 
 ClusterConfig parse_cluster_config(config::Node& node);
@@ -36,7 +43,12 @@ struct Clusters {
   std::vector<std::vector<uint32_t>> members;  // point indices of each cluster, largest first
 };
 
-// points: x along the track, y, z across it.
-Clusters euclidean_clusters(std::span<const Eigen::Vector3f> points, const ClusterConfig& config);
+// points: x along the track, y, z across it. seeds (optional, one per point): only clusters with at
+// least min_seeds seed points are kept (support points join clusters but cannot make one).
+// scales (optional, one per point, >= 1): a pair joins when nearer than the tolerances times the mean
+// of the two scales (range_scale() of each point's distance ahead).
+Clusters euclidean_clusters(std::span<const Eigen::Vector3f> points, const ClusterConfig& config,
+                            std::span<const uint8_t> seeds = {}, std::span<const float> scales = {});
+float range_scale(const ClusterConfig& config, double distance_ahead_m);
 
 }  // namespace tg::cluster

@@ -49,12 +49,12 @@ bool fit_plane(const std::vector<Sample>& v, double s0, double u0, double* c0, d
   return true;
 }
 
-// Dense cell index: (direction, actuator, s bin, u bin).
+// Dense cell index: (direction, watched contour, s bin, u bin).
 class Cells {
  public:
   Cells(const envelope::SweptEnvelope& env, const FilterConfig& cfg) : cfg_(cfg) {
     const auto& e = env.config();
-    actuators_ = static_cast<int>(e.actuators.size());
+    actuators_ = env.contours();
     s_bins_ = static_cast<int>(std::ceil((e.zone_far_m - e.zone_near_m) / cfg.cell_along_m)) + 1;
     near_m_ = e.zone_near_m;
     for (int a = 0; a < actuators_; ++a) {
@@ -78,7 +78,7 @@ class Cells {
     ub = ((ub % nu) + nu) % nu;
     return ((static_cast<long>(dir > 0 ? 0 : 1) * actuators_ + a) * s_bins_ + sb) * max_u_ + ub;
   }
-  long index_of(const envelope::ZonePoint& z) const { return index(z.direction, z.actuator, s_bin(z.ahead_m), u_bin(z.actuator, z.u_m)); }
+  long index_of(const envelope::ZonePoint& z) const { return index(z.direction, z.contour, s_bin(z.ahead_m), u_bin(z.contour, z.u_m)); }
   double perimeter(int a) const { return perimeter_[static_cast<size_t>(a)]; }
   int u_bins(int a) const { return u_bins_[static_cast<size_t>(a)]; }
 
@@ -102,6 +102,8 @@ FilterConfig parse_filter_config(config::Node& n) {
   c.min_cell_points = static_cast<int>(n.integer("min_cell_points", {1, 10000}, c.min_cell_points));
   c.proud_sigmas = n.number("proud_sigmas", {0, 20}, c.proud_sigmas);
   c.min_proud_m = n.number("min_proud_m", {0, 0.5, "m"}, c.min_proud_m);
+  c.grow_sigmas = n.number("grow_sigmas", {0, 20}, c.grow_sigmas);
+  c.min_grow_m = n.number("min_grow_m", {0, 0.5, "m"}, c.min_grow_m);
   n.finish();
   return c;
 }
@@ -171,7 +173,7 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
   std::vector<Sample> samples;
   std::vector<float> meds, sigmas;
   auto lining_at = [&](const envelope::ZonePoint& z) -> const Lining& {
-    const int dir = z.direction, a = z.actuator, sb = cells.s_bin(z.ahead_m), ub = cells.u_bin(a, z.u_m);
+    const int dir = z.direction, a = z.contour, sb = cells.s_bin(z.ahead_m), ub = cells.u_bin(a, z.u_m);
     const auto ci = static_cast<size_t>(cells.index(dir, a, sb, ub));
     Lining& l = lining[ci];
     if (l.computed) return l;
@@ -215,42 +217,63 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     return l;
   };
 
-  // 4. The candidates. A grid clearance near the band's edge is replaced by the exact one first.
+  // 4. The candidates. A grid clearance near the band's edge is replaced by the exact one first. Near a
+  // monitor contour (the lining between antennas) only what stands proud counts, up to the lining
+  // window: nothing there can intrude, and the lining's distance to it is its own.
   const double band_edge = std::max(band_m, margin);
+  auto lining_of = [&](const envelope::ZonePoint& z, double* lining_m, double* sigma_m) {
+    const Lining& l = lining_at(z);
+    *lining_m = cfg.nominal_gap_m;
+    *sigma_m = cfg.fallback_sigma_m;
+    if (!l.known) return false;
+    double u = z.u_m;
+    const double perimeter = cells.perimeter(z.contour);
+    if (u - l.u0_m > 0.5 * perimeter) u -= perimeter;
+    if (l.u0_m - u > 0.5 * perimeter) u += perimeter;
+    *lining_m = l.at(z.s_m, u);
+    *sigma_m = l.sigma_m;
+    return true;
+  };
   for (size_t i = 0; i < zone.size(); ++i) {
     const auto& z = zone[i];
-    if (z.clearance_m >= band_edge + (z.exact ? 0.0 : envelope::SweptEnvelope::kGridError_m)) continue;
-    double clearance = z.clearance_m;
-    int actuator = z.actuator;
+    if (z.clearance_m >= cfg.lining_window_m) continue;
+    const bool monitor = env.is_monitor(z.contour);
+    double lining_m, sigma_m;
+    const bool lining_known = lining_of(z, &lining_m, &sigma_m);
+    const double seed_proud = std::max(cfg.proud_sigmas * sigma_m, cfg.min_proud_m);
+    const double grow_proud = std::min(seed_proud, std::max(cfg.grow_sigmas * sigma_m, cfg.min_grow_m));
+    const double edge = monitor ? cfg.lining_window_m : band_edge;
+    const double slack = z.exact ? 0.0 : envelope::SweptEnvelope::kGridError_m;
+    const bool maybe_seed = z.clearance_m < edge + slack;
+    // Not a seed, and not standing out enough to support one: most points end here.
+    if (!maybe_seed && lining_m - z.clearance_m < grow_proud - slack) continue;
+    double distance = z.clearance_m;
     if (!z.exact) {
-      const auto e = env.exact({z.y_m, z.z_m});
-      clearance = e.distance_m;
-      actuator = e.actuator;
+      distance = env.exact({z.y_m, z.z_m}).distance_m;
       ++r.refined_points;
-      if (clearance >= band_edge) continue;
     }
-    const Lining& l = lining_at(z);
-    double lining_m = cfg.nominal_gap_m, sigma_m = cfg.fallback_sigma_m;
-    if (l.known) {
-      double u = z.u_m;
-      const double perimeter = cells.perimeter(z.actuator);
-      if (u - l.u0_m > 0.5 * perimeter) u -= perimeter;
-      if (l.u0_m - u > 0.5 * perimeter) u += perimeter;
-      lining_m = l.at(z.s_m, u);
-      sigma_m = l.sigma_m;
-    }
-    const double proud = lining_m - clearance;
-    const bool intrusion = clearance < margin;
-    if (!intrusion) {
-      ++r.band_points;
-      if (!l.known) ++r.fallback_points;
-      if (proud < std::max(cfg.proud_sigmas * sigma_m, cfg.min_proud_m)) continue;
-      ++r.proud_points;
-    } else {
+    const double proud = lining_m - distance;
+    const bool intrusion = !monitor && distance < margin;
+    const bool in_band = distance < edge;
+    bool seed = false;
+    if (intrusion) {
       ++r.intrusion_points;
+      seed = true;
+    } else if (in_band) {
+      ++r.band_points;
+      if (!lining_known) ++r.fallback_points;
+      seed = proud >= seed_proud;
+      if (seed) ++r.proud_points;
     }
-    r.candidates.push_back({static_cast<uint32_t>(i), intrusion, static_cast<int8_t>(actuator), static_cast<float>(clearance),
-                            static_cast<float>(lining_m), static_cast<float>(proud), static_cast<float>(sigma_m)});
+    if (!seed) {
+      if (proud < grow_proud) continue;
+      ++r.support_points;
+    }
+    // What the decision needs: the clearance to the actuators' envelope (a monitor contour is not one).
+    const auto real = monitor ? env.working().clearance({z.y_m, z.z_m}) : envelope::Clearance{distance, z.contour};
+    r.candidates.push_back({static_cast<uint32_t>(i), seed, intrusion, static_cast<int8_t>(real.actuator),
+                            static_cast<float>(real.plain_m), static_cast<float>(lining_m), static_cast<float>(proud),
+                            static_cast<float>(sigma_m)});
   }
   return r;
 }

@@ -2,7 +2,9 @@
 //  - inside the inflated envelope (clearance < margin): always a candidate, whatever it is (the lining
 //    itself standing inwards at a change of cross-section is exactly such a case);
 //  - in the monitoring band (margin <= clearance < band): a candidate only when it stands proud of the
-//    lining there. The GPR runs about 10 cm from the lining, so the lining sits just beyond the band and
+//    lining there;
+//  - near a monitor contour (the lining between antennas, part of the detection width): a candidate
+//    only when it stands proud of the lining. The GPR runs about 10 cm from the lining, so the lining sits just beyond the band and
 //    its range noise reaches into it; comparing a point with a fixed distance would either miss what
 //    stands 60 mm out of the lining or raise alarms on noise.
 // The lining is modelled locally, per cell of (direction, actuator, s along the track, u along the
@@ -35,22 +37,28 @@ struct FilterConfig {
   int min_cell_points = 6;           // fewer: the cell says nothing about the lining
   double proud_sigmas = 3.5;         // how far (in lining spreads) a point must stand out of the lining
   double min_proud_m = 0.02;         // ... and at least this far
+  // Support: points that stand out of the lining less clearly join a cluster that candidates seed
+  // (hysteresis, as edge detectors do): an object's lower part, which tells its size and position.
+  double grow_sigmas = 2.75;
+  double min_grow_m = 0.012;
 };
 
 FilterConfig parse_filter_config(config::Node& node);
 
 struct Candidate {
   uint32_t zone_index;       // into the zone points
+  bool seed;                 // a candidate proper; false: support (joins a cluster, cannot start one)
   bool intrusion;            // inside the inflated envelope
   int8_t actuator;           // nearest actuator (exact)
-  float clearance_m;         // exact signed distance to the plain working-position envelope
-  float lining_clearance_m;  // the lining's clearance at this point (model)
-  float proud_m;             // how far it stands out of the lining (lining - clearance)
+  float clearance_m;         // exact signed distance to the plain working-position envelope (actuators)
+  float lining_clearance_m;  // the lining's distance to the watched contour at this point (model)
+  float proud_m;             // how far it stands out of the lining
   float lining_sigma_m;      // spread of the lining's points there (range noise along its normal)
 };
 
 struct FilterResult {
-  std::vector<Candidate> candidates;  // in zone order
+  std::vector<Candidate> candidates;  // in zone order: seeds and support
+  int64_t support_points = 0;
   int64_t intrusion_points = 0;
   int64_t proud_points = 0;
   int64_t band_points = 0;            // in the band (margin .. band), proud or not

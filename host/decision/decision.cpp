@@ -23,7 +23,56 @@ const char* class_name(int8_t c) {
   }
 }
 
+// Least signed distance of the profile to a contour moved by offset.
+double least_clearance(const std::vector<Eigen::Vector2f>& profile, const envelope::Polygon& contour, const Eigen::Vector2d& offset) {
+  double least = INFINITY;
+  for (const auto& p : profile) least = std::min(least, envelope::signed_distance(contour, p.cast<double>() - offset));
+  return least;
+}
+
 }  // namespace
+
+Plan plan_retraction(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env, double margin_m,
+                     int step_mm, int max_mm) {
+  Plan plan;
+  if (profile.empty() || env.actuators.empty()) return plan;
+  const auto& arm = env.actuators[0];
+  // With the arm at r0: each antenna's smallest clearing retraction, or false.
+  auto antennas_at = [&](int32_t r0, std::array<int32_t, 4>& r) {
+    const Eigen::Vector2d arm_offset = arm.retract_direction * (r0 * 1e-3);
+    if (least_clearance(profile, arm.contour_m, arm_offset) < margin_m) return false;
+    r = {r0, 0, 0, 0};
+    for (size_t a = 1; a < env.actuators.size(); ++a) {
+      const auto& act = env.actuators[a];
+      int32_t ra = 0;
+      while (least_clearance(profile, act.contour_m, arm_offset + act.retract_direction * (ra * 1e-3)) < margin_m) {
+        ra += step_mm;
+        if (ra > max_mm) return false;
+      }
+      r[a] = ra;
+    }
+    return true;
+  };
+  std::array<int32_t, 4> r{};
+  if (antennas_at(0, r)) {
+    plan = {r, true};
+    return plan;
+  }
+  // The arm: coarse steps up, then back down in fine steps to the least that works.
+  const int32_t coarse = std::max(step_mm, 50);
+  for (int32_t r0 = coarse; r0 <= max_mm + coarse - 1; r0 += coarse) {
+    const int32_t hi = std::min<int32_t>(r0, max_mm);
+    if (!antennas_at(hi, r)) continue;
+    std::array<int32_t, 4> best = r;
+    for (int32_t f = hi - step_mm; f > hi - coarse && f > 0; f -= step_mm) {
+      if (!antennas_at(f, r)) break;
+      best = r;
+    }
+    plan = {best, true};
+    return plan;
+  }
+  return plan;  // nothing within the travel clears it
+}
 
 DecisionConfig parse_decision_config(config::Node& n) {
   DecisionConfig c;
@@ -34,6 +83,7 @@ DecisionConfig parse_decision_config(config::Node& n) {
   c.reaction_s = n.number("reaction_s", {0, 10, "s"}, c.reaction_s);
   c.min_points = static_cast<int>(n.integer("min_points", {1, 10000}, c.min_points));
   c.hysteresis_m = n.number("hysteresis_m", {0, 0.1, "m"}, c.hysteresis_m);
+  c.notice_min_height_m = n.number("notice_min_height_m", {0, 1, "m"}, c.notice_min_height_m);
   c.log_path = n.text("log_path", std::string());
   n.finish();
   return c;
@@ -60,8 +110,33 @@ void Decision::add_hold(const HoldState& h) {
   holds_.push_back(h);
 }
 
-Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motion& motion, int64_t time_ns) {
+void Decision::remember(const std::vector<features::Obstacle>& obstacles, const std::vector<features::Obstacle>& blockers,
+                        const Motion& motion) {
+  if (!motion.valid) return;
+  // What the heads see this cycle replaces what was remembered there; what the arm has passed (in
+  // either direction of travel: both ends' faces) is forgotten.
+  const double front = motion.chainage_m + envelope_.arm_front_x_m, rear = motion.chainage_m + envelope_.arm_rear_x_m;
+  const double seen_lo_fwd = front + envelope_.zone_near_m, seen_hi_fwd = front + envelope_.zone_far_m;
+  const double seen_hi_rev = rear - envelope_.zone_near_m, seen_lo_rev = rear - envelope_.zone_far_m;
+  const bool fwd = motion.direction >= 0, rev = motion.direction <= 0;
+  std::erase_if(memory_, [&](const Remembered& m) {
+    const bool seen = (fwd && m.lo_m >= seen_lo_fwd && m.hi_m <= seen_hi_fwd) || (rev && m.lo_m >= seen_lo_rev && m.hi_m <= seen_hi_rev);
+    const bool passed = motion.direction > 0 ? m.hi_m < rear - 1.0 : (motion.direction < 0 ? m.lo_m > front + 1.0 : false);
+    const bool far = m.hi_m < rear - 30.0 || m.lo_m > front + 30.0;
+    return seen || passed || far;
+  });
+  for (const auto* list : {&obstacles, &blockers}) {
+    for (const auto& o : *list) {
+      if (o.points < config_.min_points || o.profile_yz_m.empty()) continue;
+      memory_.push_back({o.chainage_near_m, o.chainage_far_m, o.profile_yz_m});
+    }
+  }
+}
+
+Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motion& motion, int64_t time_ns,
+                         const std::vector<features::Obstacle>& blockers) {
   Command cmd;
+  remember(obstacles, blockers, motion);
   const double margin = envelope_.margin_m;
   const double speed = motion.valid ? motion.speed_m_s : 0.0;
   std::vector<Assessment> assessed(obstacles.size());
@@ -78,18 +153,46 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
     const bool was_warning = o.track_id > 0 && track_risk_.count(o.track_id) && track_risk_[o.track_id] >= tg::obstacle::RISK_WARNING;
     const double enter = was_warning ? config_.hysteresis_m : 0.0;
     if (a.inflated_clearance_m >= enter) {
-      o.risk_level = tg::obstacle::RISK_NOTICE;
+      o.risk_level = o.height_m >= config_.notice_min_height_m ? tg::obstacle::RISK_NOTICE : tg::obstacle::RISK_NONE;
     } else {
-      // Retract by the shortfall from the working position, in whole steps.
+      // Retract by the shortfall from the working position, in whole steps; with a profile, the
+      // retraction of every actuator that clears it (which may be the arm's, or none).
       const double needed_m = std::max(0.0, -a.inflated_clearance_m);
       const int32_t steps = static_cast<int32_t>(std::ceil(needed_m * 1000.0 / config_.step_mm - 1e-9));
       a.needed_mm = steps * config_.step_mm;
-      a.time_to_move_s = config_.reaction_s + needed_m / config_.actuator_speed_m_s;
+      a.plan_mm = {};
+      a.plan_mm[static_cast<size_t>(o.actuator)] = std::min(config_.max_retraction_mm, a.needed_mm);
+      a.clearable = a.needed_mm <= config_.max_retraction_mm;
+      if (!o.profile_yz_m.empty()) {
+        // Everything the arm will be alongside while it holds this retraction: from where the arm is
+        // now to beyond the obstacle (what is seen now and what is remembered, this obstacle included).
+        const double pad = 0.5;
+        double lo = o.chainage_near_m - pad, hi = o.chainage_far_m + pad;
+        if (motion.valid) {
+          lo = std::min(lo, motion.chainage_m + envelope_.arm_rear_x_m - pad);
+          hi = std::max(hi, motion.chainage_m + envelope_.arm_front_x_m + pad);
+        }
+        std::vector<Eigen::Vector2f> joint = o.profile_yz_m;
+        for (const auto& m : memory_) {
+          if (m.hi_m < lo || m.lo_m > hi) continue;
+          joint.insert(joint.end(), m.profile.begin(), m.profile.end());
+        }
+        const Plan plan = plan_retraction(joint, envelope_, margin, config_.step_mm, config_.max_retraction_mm);
+        a.clearable = plan.feasible;
+        // Not clearable: everything as far as it goes (the operator is alarmed to stop the train).
+        a.plan_mm = plan.feasible ? plan.retraction_mm : std::array<int32_t, 4>{};
+        if (!plan.feasible) a.plan_mm.fill(config_.max_retraction_mm);
+        a.needed_mm = a.plan_mm[static_cast<size_t>(o.actuator)];
+      }
+      int32_t largest = 0;
+      for (size_t k = 0; k < envelope_.actuators.size(); ++k) largest = std::max(largest, a.plan_mm[k]);
+      a.time_to_move_s = config_.reaction_s + largest * 1e-3 / config_.actuator_speed_m_s;
       const bool in_time = a.time_to_reach_s >= a.time_to_move_s;
-      o.risk_level = in_time && a.needed_mm <= config_.max_retraction_mm ? tg::obstacle::RISK_WARNING : tg::obstacle::RISK_ALARM;
-      if (a.needed_mm > 0) {
-        add_hold({o.track_id, o.actuator, std::min(config_.max_retraction_mm, a.needed_mm), o.chainage_near_m,
-                  o.chainage_far_m, time_ns + static_cast<int64_t>(config_.min_hold_s * 1e9)});
+      o.risk_level = in_time && a.clearable ? tg::obstacle::RISK_WARNING : tg::obstacle::RISK_ALARM;
+      for (size_t k = 0; k < envelope_.actuators.size(); ++k) {
+        if (a.plan_mm[k] <= 0) continue;
+        add_hold({o.track_id, static_cast<int>(k), a.plan_mm[k], o.chainage_near_m, o.chainage_far_m,
+                  time_ns + static_cast<int64_t>(config_.min_hold_s * 1e9)});
         a.held = true;
       }
     }

@@ -1,12 +1,14 @@
 // The arm decision: from the obstacles of a cycle, the risk level of each and overall, and the
 // retraction of each actuator that restores clearance plus the safety margin.
-//  - Risk: none (not a candidate), notice (in the monitoring band, clear of the inflated envelope),
+//  - Risk: none (too few points, or clear of the inflated envelope and less proud of the lining than
+//    notice_min_height_m), notice (in the monitoring band, clear of the inflated envelope),
 //    warning (it reaches into the inflated envelope and the arm can retract in time), alarm (it does
 //    and the arm cannot: time to reach at the current speed is below reaction + retraction time, or
 //    the retraction needed exceeds the actuator's travel). A tracked obstacle at warning or above
 //    drops back only once its inflated clearance exceeds the hysteresis (no flicker on noise).
 //  - Retraction: absolute, from the working position, rounded up to whole steps, so that it does not
-//    depend on where the arm happens to be while it moves. Each warning obstacle adds a hold on its
+//    depend on where the arm happens to be while it moves; found by posing the contours against the
+//    obstacle's cross-section profile (plan_retraction), which also tells which actuator must move. Each warning obstacle adds a hold on its
 //    actuator; a hold only grows, and is released once the arm has passed the obstacle (track-fixed,
 //    by chainage: the obstacle lies wholly behind the arm's trailing face in the direction of travel)
 //    and min_hold_s has elapsed. Holds survive a reversal: the arm must pass the obstacle again.
@@ -37,6 +39,9 @@ struct DecisionConfig {
   double reaction_s = 0.30;          // detection-to-motion latency budget
   int min_points = 3;                // fewer points than this are not an obstacle
   double hysteresis_m = 0.005;       // leave warning only above this inflated clearance
+  double notice_min_height_m = 0.035;  // clear of the inflated envelope, an obstacle less proud of the
+                                       // lining than this is nothing to watch (risk none): the lining's
+                                       // own noise makes such clusters, the requirement starts at 60 mm
   std::string log_path;              // JSON lines of every decision (empty: not logged)
 };
 
@@ -52,7 +57,9 @@ struct Motion {
 // What the decision made of one obstacle (the inputs the log records with the command).
 struct Assessment {
   double inflated_clearance_m = 0;  // clearance to the inflated envelope at the working position
-  int32_t needed_mm = 0;            // retraction that restores clearance + margin, whole steps
+  int32_t needed_mm = 0;            // retraction of its nearest actuator that restores clearance + margin, whole steps
+  std::array<int32_t, 4> plan_mm{}; // the retraction of every actuator that clears it (plan_retraction)
+  bool clearable = true;            // some retraction within the actuators' travel clears it
   double time_to_reach_s = 0;       // at the current speed (infinite at standstill)
   double time_to_move_s = 0;        // reaction + retraction time
   bool held = false;                // this obstacle holds a retraction
@@ -77,21 +84,46 @@ struct Command {
   int urgent_index() const { return urgent[static_cast<size_t>(leading)]; }
 };
 
+// The smallest retraction (arm first held at 0, then raised in steps until the antennas can clear it)
+// that puts every profile point at least margin outside every actuator's contour. The arm carries the
+// antennas; each antenna then moves along its own direction. Retracting does not clear everything:
+// an obstacle beside or below an antenna (a cantilever's drop tube) stays in its way, and then only
+// the arm, or nothing, helps; plan.feasible says which.
+struct Plan {
+  std::array<int32_t, 4> retraction_mm{};
+  bool feasible = false;
+};
+Plan plan_retraction(const std::vector<Eigen::Vector2f>& profile_yz_m, const envelope::EnvelopeConfig& envelope,
+                     double margin_m, int step_mm, int max_mm);
+
 class Decision {
  public:
   Decision(DecisionConfig config, envelope::EnvelopeConfig envelope);
   // Sets obstacle risk levels, orders the obstacles most urgent first and returns the command for this
-  // cycle.
-  Command update(std::vector<features::Obstacle>& obstacles, const Motion& motion, int64_t time_ns);
+  // cycle. A retraction is held from now until the arm has passed the obstacle, so it is planned
+  // against everything the arm will be alongside meanwhile: the other obstacles and the blockers (what
+  // lies in the retraction corridors) between the arm and the obstacle, seen now or remembered from
+  // when they were still in view.
+  Command update(std::vector<features::Obstacle>& obstacles, const Motion& motion, int64_t time_ns,
+                 const std::vector<features::Obstacle>& blockers = {});
   size_t active_holds() const { return holds_.size(); }
   const DecisionConfig& config() const { return config_; }
 
  private:
   void add_hold(const HoldState& h);
+  // Keeps what can no longer be seen (in the heads' blind 3 m ahead of the arm, or alongside it): the
+  // profiles of obstacles and blockers until the arm has passed them.
+  void remember(const std::vector<features::Obstacle>& obstacles, const std::vector<features::Obstacle>& blockers,
+                const Motion& motion);
 
+  struct Remembered {
+    double lo_m, hi_m;                      // chainage span
+    std::vector<Eigen::Vector2f> profile;   // cross-section
+  };
   DecisionConfig config_;
   envelope::EnvelopeConfig envelope_;
   std::vector<HoldState> holds_;
+  std::vector<Remembered> memory_;
   std::map<int32_t, int8_t> track_risk_;  // last risk of each tracked obstacle, for the hysteresis
 };
 

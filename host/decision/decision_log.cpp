@@ -52,6 +52,8 @@ std::string to_json_line(const DecisionRecord& r) {
         e["time_to_reach_s"] = seconds(a.time_to_reach_s);
         e["time_to_move_s"] = seconds(a.time_to_move_s);
         e["held"] = a.held;
+        e["plan_mm"] = a.plan_mm;
+        e["clearable"] = a.clearable;
       }
       obs.push_back(std::move(e));
     }

@@ -40,6 +40,20 @@ EnvelopeConfig parse_envelope_config(config::Node& n) {
     a.finish();
     c.actuators.push_back(std::move(s));
   }
+  for (auto& m : n.list("monitor_contours", false)) {
+    MonitorShape s;
+    s.name = m.text("name");
+    const auto flat = m.numbers("contour_m", 0, {-50, 50, "m"});
+    if (flat.size() % 2 != 0) {
+      throw config::Error(m.key_path("contour_m"), std::to_string(flat.size()) + " numbers", "pairs y, z of vertices");
+    }
+    for (size_t i = 0; i + 1 < flat.size(); i += 2) s.contour_m.emplace_back(flat[i], flat[i + 1]);
+    if (auto problem = simple_polygon_problem(s.contour_m)) {
+      throw config::Error(m.key_path("contour_m"), s.name, "a simple polygon: " + *problem);
+    }
+    m.finish();
+    c.monitor.push_back(std::move(s));
+  }
   if (c.actuators.empty() || c.actuators.size() > 4) {
     throw config::Error(n.key_path("actuators"), std::to_string(c.actuators.size()) + " entries",
                         "1 to 4 actuators (arm first, then antennas)");

@@ -23,14 +23,25 @@ struct ActuatorShape {
   Eigen::Vector2d retract_direction;   // unit (y, z): how the contour moves per metre of retraction
 };
 
+// A contour that is watched for obstacles but does not move: the lining between two antennas is part
+// of the detection width (the reference system's 5 m for 3 GPRs) though no antenna runs there.
+struct MonitorShape {
+  std::string name;
+  Polygon contour_m;
+};
+
 struct EnvelopeConfig {
   std::vector<ActuatorShape> actuators;  // index = arm_state actuator index; 0 is the arm
+  std::vector<MonitorShape> monitor;     // watched only (obstacles there are reported, never acted on)
   double margin_m = 0.03;                // safety inflation of every contour
   double monitor_band_m = 0.15;          // beyond the plain contour: points nearer than this are watched
   double zone_near_m = 3.0;              // zone ahead of the arm's leading face that is checked
   double zone_far_m = 20.0;
   double arm_front_x_m = 0.75;           // vehicle x of the arm's face towards end A
   double arm_rear_x_m = -0.75;           // ... towards end B
+  // How far the actuators can retract (set from decision.max_retraction_mm, not a key of its own): the
+  // corridor each contour sweeps over that travel is watched for what would block the retraction.
+  double corridor_travel_m = 0.0;
 };
 
 EnvelopeConfig parse_envelope_config(config::Node& node);

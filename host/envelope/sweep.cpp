@@ -11,6 +11,11 @@ namespace {
 constexpr double kStraight = 1e-7;
 constexpr double kGridStep_m = SweptEnvelope::kGridStep_m;
 constexpr double kGridError_m = SweptEnvelope::kGridError_m;
+// The corridors only say "something is in the way": a coarser grid, and a point counts when it may be
+// within the margin of one.
+constexpr double kCorridorStep_m = 0.02;
+constexpr double kCorridorError_m = kCorridorStep_m * 0.7072;
+constexpr double kCorridorMargin_m = 0.10;
 
 // Lower bound of the distance from p to anything inside the box [lo, hi].
 double box_distance(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, const Eigen::Vector2d& p) {
@@ -32,6 +37,26 @@ std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_of(const std::vec
   return out;
 }
 
+// Convex hull (counter-clockwise), Andrew's monotone chain.
+Polygon convex_hull(std::vector<Eigen::Vector2d> pts) {
+  std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  Polygon h(2 * pts.size());
+  size_t k = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
 }  // namespace
 
 // The working envelope sampled on nodes (y0 + i h, z0 + j h): signed distance (bilinear between nodes:
@@ -39,6 +64,7 @@ std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_of(const std::vec
 // coordinate (nearest node).
 struct SweptEnvelope::Grid {
   static constexpr int kCoarse = 8;  // fine steps per coarse cell
+  double h = kGridStep_m;            // node spacing
   double y0, z0;
   int ny, nz;
   std::vector<float> distance;
@@ -69,14 +95,14 @@ struct SweptEnvelope::Grid {
   }
   // Lower bound of the node distances around the point (infinite off the grid).
   double coarse_bound(double y, double z) const {
-    const double fy = (y - y0) * (1.0 / kGridStep_m), fz = (z - z0) * (1.0 / kGridStep_m);
+    const double fy = (y - y0) / h, fz = (z - z0) / h;
     if (!(fy >= 0 && fz >= 0 && fy < ny - 1 && fz < nz - 1)) return INFINITY;
     const int ci = static_cast<int>(fy) / kCoarse, cj = static_cast<int>(fz) / kCoarse;
     return coarse_min[static_cast<size_t>(cj) * static_cast<size_t>(cy) + static_cast<size_t>(ci)];
   }
 
   bool lookup(double y, double z, double* d, double* u_m, int* act) const {
-    const double fy = (y - y0) * (1.0 / kGridStep_m), fz = (z - z0) * (1.0 / kGridStep_m);
+    const double fy = (y - y0) / h, fz = (z - z0) / h;
     if (!(fy >= 0 && fz >= 0 && fy < ny - 1 && fz < nz - 1)) return false;
     const int i = static_cast<int>(fy), j = static_cast<int>(fz);
     const double ty = fy - i, tz = fz - j;
@@ -119,14 +145,16 @@ std::optional<std::string> retraction_problem(const std::array<int32_t, 4>& r, s
 }
 
 SweptEnvelope::SweptEnvelope(EnvelopeConfig config) : config_(std::move(config)), working_(config_), reported_(config_) {
-  boxes_ = boxes_of(working_.posed());
+  std::vector<Polygon> watched = working_.posed();
+  for (const auto& m : config_.monitor) watched.push_back(m.contour_m);
+  boxes_ = boxes_of(watched);
   lo_ = boxes_.front().first;
   hi_ = boxes_.front().second;
   for (const auto& [lo, hi] : boxes_) {
     lo_ = lo_.cwiseMin(lo);
     hi_ = hi_.cwiseMax(hi);
   }
-  for (const auto& c : working_.posed()) {
+  for (const auto& c : watched) {
     frames_.emplace_back(c, kCornerRadius_m);
     perimeter_m_.push_back(frames_.back().perimeter_m());
   }
@@ -147,10 +175,53 @@ SweptEnvelope::SweptEnvelope(EnvelopeConfig config) : config_(std::move(config))
       const size_t k = static_cast<size_t>(j) * static_cast<size_t>(g.ny) + static_cast<size_t>(i);
       g.distance[k] = static_cast<float>(e.distance_m);
       g.u[k] = static_cast<float>(e.u_m);
-      g.actuator[k] = static_cast<int8_t>(e.actuator);
+      g.actuator[k] = static_cast<int8_t>(e.contour);
     }
   }
   g.build_coarse();
+
+  // The retraction corridors and their (coarser) distance grid.
+  if (config_.corridor_travel_m > 0) {
+    const double travel = config_.corridor_travel_m;
+    const Eigen::Vector2d arm_dir = config_.actuators[0].retract_direction;
+    for (size_t a = 0; a < config_.actuators.size(); ++a) {
+      std::vector<Eigen::Vector2d> v;
+      for (const auto& p : config_.actuators[a].contour_m) {
+        for (double ra : {0.0, travel}) {
+          v.push_back(p + arm_dir * ra);
+          if (a > 0) v.push_back(p + arm_dir * ra + config_.actuators[a].retract_direction * travel);
+        }
+      }
+      corridors_.push_back(convex_hull(std::move(v)));
+    }
+    const auto cboxes = boxes_of(corridors_);
+    corridor_lo_ = cboxes.front().first;
+    corridor_hi_ = cboxes.front().second;
+    for (const auto& [lo, hi] : cboxes) {
+      corridor_lo_ = corridor_lo_.cwiseMin(lo);
+      corridor_hi_ = corridor_hi_.cwiseMax(hi);
+    }
+    corridor_grid_ = std::make_unique<Grid>();
+    Grid& c = *corridor_grid_;
+    c.h = kCorridorStep_m;
+    c.y0 = corridor_lo_.x() - kCorridorMargin_m;
+    c.z0 = corridor_lo_.y() - kCorridorMargin_m;
+    c.ny = static_cast<int>(std::ceil((corridor_hi_.x() - corridor_lo_.x() + 2 * kCorridorMargin_m) / c.h)) + 2;
+    c.nz = static_cast<int>(std::ceil((corridor_hi_.y() - corridor_lo_.y() + 2 * kCorridorMargin_m) / c.h)) + 2;
+    const size_t cn = static_cast<size_t>(c.ny) * static_cast<size_t>(c.nz);
+    c.distance.resize(cn);
+    c.u.assign(cn, 0.0f);
+    c.actuator.assign(cn, -1);
+    for (int j = 0; j < c.nz; ++j) {
+      for (int i = 0; i < c.ny; ++i) {
+        const Eigen::Vector2d p(c.y0 + i * c.h, c.z0 + j * c.h);
+        double d = INFINITY;
+        for (const auto& hull : corridors_) d = std::min(d, signed_distance(hull, p));
+        c.distance[static_cast<size_t>(j) * static_cast<size_t>(c.ny) + static_cast<size_t>(i)] = static_cast<float>(d);
+      }
+    }
+    c.build_coarse();
+  }
 }
 
 SweptEnvelope::~SweptEnvelope() = default;
@@ -179,7 +250,7 @@ SweptEnvelope::PointClearance SweptEnvelope::classify(const Eigen::Vector3d& p, 
 }
 
 SweepCounters SweptEnvelope::sweep(std::span<const densify::DensePoint> map, const PathPrediction& path, double watch_m,
-                                   double exact_below_m, std::vector<ZonePoint>& out) const {
+                                   double exact_below_m, std::vector<ZonePoint>& out, std::vector<ZonePoint>* corridor_out) const {
   SweepCounters n;
   n.points = static_cast<int64_t>(map.size());
   const double kappa = std::abs(path.curvature_per_m) < kStraight ? 0.0 : path.curvature_per_m;
@@ -193,8 +264,25 @@ SweepCounters SweptEnvelope::sweep(std::span<const densify::DensePoint> map, con
   const double x_far = config_.zone_far_m + std::max(std::abs(config_.arm_front_x_m), std::abs(config_.arm_rear_x_m)) + 2.0;
   const double slack_x = 0.05 + std::abs(kappa) * x_far * y_extent * 1.5;
   const double slack_y = kappa == 0.0 ? 0.0 : 0.05 + kappa * kappa * x_far * x_far * y_extent;  // the parabola's error
-  const double z_lo = lo_.y() - watch_m, z_hi = hi_.y() + watch_m;
-  const double y_lo = lo_.x() - watch_m - slack_y, y_hi = hi_.x() + watch_m + slack_y;
+  const bool corridor = corridor_out && corridor_grid_;
+  const double corridor_reach = config_.margin_m + kCorridorError_m;
+  Eigen::Vector2d box_lo = lo_.array() - watch_m, box_hi = hi_.array() + watch_m;
+  if (corridor) {
+    box_lo = box_lo.cwiseMin(Eigen::Vector2d(corridor_lo_.array() - corridor_reach));
+    box_hi = box_hi.cwiseMax(Eigen::Vector2d(corridor_hi_.array() + corridor_reach));
+  }
+  const double z_lo = box_lo.y(), z_hi = box_hi.y();
+  const double y_lo = box_lo.x() - slack_y, y_hi = box_hi.x() + slack_y;
+  // A point the working zone does not want may still block a retraction.
+  auto in_corridor = [&](size_t i, const Eigen::Vector3d& t, int8_t dir, double ahead) {
+    if (!corridor) return;
+    double d = 0, u = 0;
+    int act = -1;
+    if (!corridor_grid_->lookup(t.y(), t.z(), &d, &u, &act) || d - kCorridorError_m > config_.margin_m) return;
+    ++n.corridor;
+    corridor_out->push_back({static_cast<uint32_t>(i), dir, -1, map[i].frame_slot, false, static_cast<float>(t.x()),
+                             static_cast<float>(ahead), static_cast<float>(t.y()), static_cast<float>(t.z()), static_cast<float>(d), 0.0f});
+  };
 
   for (size_t i = 0; i < map.size(); ++i) {
     const Eigen::Vector3f& pf = map[i].xyz_m;
@@ -212,7 +300,10 @@ SweepCounters SweptEnvelope::sweep(std::span<const densify::DensePoint> map, con
     // On a curve a cheap look at the approximate cross-section position first: most points are far.
     double d = 0, u = 0;
     int act = -1;
-    if (use_grid && grid_->coarse_bound(y_path, z) - kGridError_m - slack_y > watch_m) continue;
+    if (use_grid && grid_->coarse_bound(y_path, z) - kGridError_m - slack_y > watch_m &&
+        (!corridor || corridor_grid_->coarse_bound(y_path, z) - kCorridorError_m - slack_y > config_.margin_m)) {
+      continue;
+    }
 
     const Eigen::Vector3d t = kappa == 0.0 ? Eigen::Vector3d(x, y, z) : track_from_vehicle({x, y, z}, kappa);
     int8_t dir = 0;
@@ -230,24 +321,32 @@ SweepCounters SweptEnvelope::sweep(std::span<const densify::DensePoint> map, con
     const Eigen::Vector2d yz(t.y(), t.z());
     bool is_exact = false;
     if (use_grid) {
-      if (!grid_->lookup(t.y(), t.z(), &d, &u, &act)) continue;  // beyond the grid: beyond any watch distance
-      if (d - kGridError_m > watch_m) continue;
+      if (!grid_->lookup(t.y(), t.z(), &d, &u, &act) || d - kGridError_m > watch_m) {  // beyond the grid: beyond watch
+        in_corridor(i, t, dir, ahead);
+        continue;
+      }
       if (d - kGridError_m < exact_below_m) {
         const Exact e = exact(yz);
         d = e.distance_m;
         u = e.u_m;
-        act = e.actuator;
+        act = e.contour;
         is_exact = true;
       }
     } else {
-      if (box_distance(lo_, hi_, yz) > watch_m) continue;
+      if (box_distance(lo_, hi_, yz) > watch_m) {
+        in_corridor(i, t, dir, ahead);
+        continue;
+      }
       const Exact e = exact(yz);
       d = e.distance_m;
       u = e.u_m;
-      act = e.actuator;
+      act = e.contour;
       is_exact = true;
     }
-    if (d > watch_m) continue;
+    if (d > watch_m) {
+      in_corridor(i, t, dir, ahead);
+      continue;
+    }
     ++n.watched;
     n.exact += is_exact;
     out.push_back({static_cast<uint32_t>(i), dir, static_cast<int8_t>(act), map[i].frame_slot, is_exact,

@@ -48,13 +48,14 @@ struct PathPrediction {
 struct ZonePoint {
   uint32_t index;           // into the dense map
   int8_t direction;         // +1: ahead of end A, -1: ahead of end B
-  int8_t actuator;          // nearest actuator at the working position (arm_state index)
+  int8_t contour;           // nearest watched contour at the working position: an actuator (arm_state
+                            // index), or actuators + k for monitor contour k
   uint8_t frame_slot;       // dense map frame (0 = newest)
   bool exact;               // clearance_m computed exactly (every point nearer than exact_below_m is)
   float s_m;                // along the path from the vehicle origin, signed (track coordinates)
   float ahead_m;            // along the path from the leading face
   float y_m, z_m;           // cross-section position on the path
-  float clearance_m;        // signed distance to the plain envelope at the working position (< 0 inside);
+  float clearance_m;        // signed distance to that contour (plain, working position; < 0 inside);
                             // farther than exact_below_m: interpolated from the distance grid (< 1 mm off)
   float u_m;                // along the nearest contour's offset curve (ContourFrame), for the lining cells
 };
@@ -65,6 +66,7 @@ struct SweepCounters {
   int64_t ahead = 0;        // within the zone ahead of a leading face
   int64_t watched = 0;      // of those, within watch distance of the envelope
   int64_t exact = 0;        // of those, with exact clearance
+  int64_t corridor = 0;     // points in the actuators' retraction corridors (not watched otherwise)
 };
 
 class SweptEnvelope {
@@ -80,8 +82,14 @@ class SweptEnvelope {
   // Every dense-map point within watch_m of the working-position envelope (plain contour) inside the
   // zone ahead, appended to out in dense-map order. Points nearer than exact_below_m get the exact
   // signed distance; the others (which only feed the lining model) the grid's.
+  // corridor_out (optional): the other points of the zone ahead that lie in an actuator's retraction
+  // corridor (within the margin): what a retraction must not run into (clearance_m: grid distance to
+  // the nearest corridor, contour -1, u 0).
   SweepCounters sweep(std::span<const densify::DensePoint> map, const PathPrediction& path, double watch_m,
-                      double exact_below_m, std::vector<ZonePoint>& out) const;
+                      double exact_below_m, std::vector<ZonePoint>& out, std::vector<ZonePoint>* corridor_out = nullptr) const;
+  // The retraction corridors: per actuator, the convex hull of its contour over every retraction of
+  // the arm and of itself up to corridor_travel_m. Empty when the travel is 0.
+  const std::vector<Polygon>& corridors() const { return corridors_; }
 
   // One point (vehicle frame), exactly: for tests and features.
   struct PointClearance {
@@ -93,12 +101,12 @@ class SweptEnvelope {
   PointClearance classify(const Eigen::Vector3d& p_m, double curvature_per_m) const;
   // Clearance of a cross-section point (track y, z) at the reported pose, exactly.
   double clearance_now_m(double y_m, double z_m) const;
-  // The exact signed distance, contour coordinate and nearest actuator of a cross-section point at the
-  // working position (what the grid approximates).
+  // The exact signed distance, contour coordinate and nearest watched contour (actuators, then
+  // monitor contours) of a cross-section point at the working position (what the grid approximates).
   struct Exact {
     double distance_m;
     double u_m;
-    int actuator;
+    int contour;
   };
   Exact exact(const Eigen::Vector2d& yz) const;
   // How far a grid clearance can be from the exact one (bilinear interpolation of a 1-Lipschitz field).
@@ -109,8 +117,11 @@ class SweptEnvelope {
   const EnvelopeConfig& config() const { return config_; }
   const ArmEnvelope& working() const { return working_; }
   const ArmEnvelope& reported() const { return reported_; }
-  // Length of each actuator's contour coordinate u (ContourFrame::perimeter_m).
-  double perimeter_m(int actuator) const { return perimeter_m_[static_cast<size_t>(actuator)]; }
+  // Watched contours: the actuators (0 .. actuators - 1), then the monitor contours.
+  int contours() const { return static_cast<int>(frames_.size()); }
+  bool is_monitor(int contour) const { return contour >= static_cast<int>(config_.actuators.size()); }
+  // Length of each watched contour's coordinate u (ContourFrame::perimeter_m).
+  double perimeter_m(int contour) const { return perimeter_m_[static_cast<size_t>(contour)]; }
   // The corner radius of the contour coordinate (see ContourFrame): 10 cm of u is 11 degrees there.
   static constexpr double kCornerRadius_m = 0.5;
   // The distance grid covers the contours' bounding box grown by this much; farther watch distances
@@ -123,11 +134,14 @@ class SweptEnvelope {
   EnvelopeConfig config_;
   ArmEnvelope working_;   // retraction 0
   ArmEnvelope reported_;  // at the reported retraction
-  std::vector<ContourFrame> frames_;  // working contours
+  std::vector<ContourFrame> frames_;  // watched contours: working actuators, then monitor contours
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_;  // their bounding boxes
   std::vector<double> perimeter_m_;
   Eigen::Vector2d lo_, hi_;  // bounding box (y, z) of the working contours
   std::unique_ptr<Grid> grid_;
+  std::vector<Polygon> corridors_;
+  Eigen::Vector2d corridor_lo_ = Eigen::Vector2d::Zero(), corridor_hi_ = Eigen::Vector2d::Zero();
+  std::unique_ptr<Grid> corridor_grid_;
 };
 
 }  // namespace tg::envelope

@@ -25,12 +25,12 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// Unit normal of the lining at a cross-section point, pointing towards the envelope: minus the
-// gradient of the clearance (finite differences of the signed distance).
-Eigen::Vector2d towards_envelope(const envelope::ArmEnvelope& env, const Eigen::Vector2d& yz) {
+// Unit normal of the lining at a cross-section point, pointing towards the watched contours: minus the
+// gradient of their signed distance (finite differences).
+Eigen::Vector2d towards_envelope(const envelope::SweptEnvelope& env, const Eigen::Vector2d& yz) {
   constexpr double h = 0.005;
-  const double gy = env.clearance(yz + Eigen::Vector2d(h, 0)).plain_m - env.clearance(yz - Eigen::Vector2d(h, 0)).plain_m;
-  const double gz = env.clearance(yz + Eigen::Vector2d(0, h)).plain_m - env.clearance(yz - Eigen::Vector2d(0, h)).plain_m;
+  const double gy = env.exact(yz + Eigen::Vector2d(h, 0)).distance_m - env.exact(yz - Eigen::Vector2d(h, 0)).distance_m;
+  const double gz = env.exact(yz + Eigen::Vector2d(0, h)).distance_m - env.exact(yz - Eigen::Vector2d(0, h)).distance_m;
   const Eigen::Vector2d g(-gy, -gz);
   return g.norm() > 1e-9 ? Eigen::Vector2d(g.normalized()) : Eigen::Vector2d::Zero();
 }
@@ -46,6 +46,8 @@ int8_t classify(const Obstacle& o, double along_m, double across_m, double slope
   if (o.box.extent_m[0] > c.compact_max_m) return tg::obstacle::CLASS_CATENARY_FRAME;
   return tg::obstacle::CLASS_RAISED_OBJECT;
 }
+
+constexpr size_t kProfileNearest = 24, kProfileSpread = 24;
 
 }  // namespace
 
@@ -68,7 +70,7 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
   std::vector<Obstacle> out;
   out.reserve(clusters.members.size());
   std::vector<Eigen::Vector3d> xyz;
-  std::vector<double> clearance, clearance_now, proud, lining, sigma;
+  std::vector<double> clearance, clearance_now, proud, lining, sigma, seed_proud;
   for (const auto& members : clusters.members) {
     Obstacle o;
     o.points = static_cast<int>(members.size());
@@ -78,6 +80,7 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
     proud.clear();
     lining.clear();
     sigma.clear();
+    seed_proud.clear();
     double s_lo = INFINITY, s_hi = -INFINITY, ahead = INFINITY;
     double sy = 0, sz = 0, ss = 0;
     bool intrusion_only = true;
@@ -85,6 +88,7 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
     double sum_s = 0, sum_s2 = 0, sum_h = 0, sum_sh = 0;
     int dir_sum = 0;
     std::array<int, 4> per_actuator{};
+    std::vector<std::pair<float, Eigen::Vector2f>> section;  // (clearance, y z)
     for (uint32_t m : members) {
       const auto& cand = ctx.candidates[m];
       const auto& z = ctx.zone[cand.zone_index];
@@ -93,9 +97,10 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
       clearance.push_back(cand.clearance_m);
       clearance_now.push_back(ctx.envelope->clearance_now_m(z.y_m, z.z_m));
       proud.push_back(cand.proud_m);
+      if (cand.seed) seed_proud.push_back(cand.proud_m);
       lining.push_back(cand.lining_clearance_m);
       sigma.push_back(cand.lining_sigma_m);
-      intrusion_only = intrusion_only && cand.intrusion;
+      if (cand.seed) intrusion_only = intrusion_only && cand.intrusion;
       s_lo = std::min(s_lo, static_cast<double>(z.s_m));
       s_hi = std::max(s_hi, static_cast<double>(z.s_m));
       ahead = std::min(ahead, static_cast<double>(z.ahead_m));
@@ -104,11 +109,12 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
       ss += z.s_m;
       sum_s += z.s_m;
       sum_s2 += static_cast<double>(z.s_m) * z.s_m;
-      const double height_here = cand.lining_clearance_m - cand.clearance_m;
+      const double height_here = cand.proud_m;
       sum_h += height_here;
       sum_sh += z.s_m * height_here;
       dir_sum += z.direction;
       ++per_actuator[static_cast<size_t>(std::clamp<int>(cand.actuator, 0, 3))];
+      section.emplace_back(cand.clearance_m, Eigen::Vector2f(z.y_m, z.z_m));
     }
     const double n = static_cast<double>(members.size());
     o.direction = static_cast<int8_t>(dir_sum >= 0 ? 1 : -1);
@@ -140,15 +146,17 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
       o.clearance_m = low_quantile(clearance, cfg.clearance_quantile, cfg.clearance_rank);
       o.clearance_now_m = low_quantile(clearance_now, cfg.clearance_quantile, cfg.clearance_rank);
     }
-    const double lining_m = median(lining);
-    o.height_m = std::max(0.0, lining_m - o.clearance_m);
+    // Its top: the most proud of its points (the same robust quantile as the clearance).
+    std::vector<double> neg_proud;
+    for (double p : proud) neg_proud.push_back(-p);
+    o.height_m = std::max(0.0, -low_quantile(neg_proud, cfg.clearance_quantile, cfg.clearance_rank));
     o.box = fit_box(xyz);
 
     // The lining's normal at the obstacle (vehicle frame: the path's heading turns it on a curve).
-    const Eigen::Vector2d n_yz = towards_envelope(ctx.envelope->working(), {o.lateral_m, o.vertical_m});
+    const Eigen::Vector2d n_yz = towards_envelope(*ctx.envelope, {o.lateral_m, o.vertical_m});
     const double heading = ctx.curvature_per_m * (ss / n);
     const Eigen::Vector3d normal = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0, n_yz.x(), n_yz.y());
-    const double proud_median = median(proud);
+    const double proud_median = median(seed_proud.empty() ? proud : seed_proud);
     const bool on_lining = !intrusion_only || proud_median >= cfg.lining_like_m;
     o.volume_m3 = estimate_volume(xyz, on_lining ? normal : Eigen::Vector3d::Zero(), o.height_m).volume_m3;
 
@@ -157,7 +165,17 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
     const double var_s = sum_s2 / n - (sum_s / n) * (sum_s / n);
     const double slope = var_s > 1e-6 ? (sum_sh / n - (sum_s / n) * (sum_h / n)) / var_s : 0.0;
     o.obstacle_class = classify(o, along, across, slope, proud_median, intrusion_only, cfg);
-    out.push_back(o);
+    // The profile: the nearest points first (they set the retraction), then a spread of the rest;
+    // without those nearer than the robust clearance (noise, as for the clearance itself).
+    std::sort(section.begin(), section.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    size_t skip = 0;
+    while (skip + 1 < section.size() && section[skip].first < o.clearance_m - 1e-6) ++skip;
+    section.erase(section.begin(), section.begin() + static_cast<long>(skip));
+    const size_t nearest = std::min<size_t>(section.size(), kProfileNearest);
+    for (size_t k = 0; k < nearest; ++k) o.profile_yz_m.push_back(section[k].second);
+    const size_t rest = section.size() - nearest, step = std::max<size_t>(1, rest / kProfileSpread);
+    for (size_t k = nearest; k < section.size(); k += step) o.profile_yz_m.push_back(section[k].second);
+    out.push_back(std::move(o));
   }
   return out;
 }

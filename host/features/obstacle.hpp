@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <vector>
 
 #include "host/features/obb.hpp"
 
@@ -31,6 +32,10 @@ struct Obstacle {
   double chainage_near_m = 0;          // track span of the obstacle
   double chainage_far_m = 0;
   int8_t risk_level = 0;               // tg::obstacle::RISK_*, set by the decision
+  // Its cross-section (track y, z) where the arm will meet it: the points nearest the envelope and a
+  // spread of the others (at most a few dozen). The decision poses the contours against it to find a
+  // retraction that clears it; empty: only the clearance is known.
+  std::vector<Eigen::Vector2f> profile_yz_m;
 };
 
 }  // namespace tg::features

@@ -118,8 +118,10 @@ void ModbusLink::run() {
         stale = now - command_ns_ > static_cast<int64_t>(config_.command_max_age_ms) * clock::kNsPerMs;
       }
       if (stale) {
+        // The last command's reasons still hold (a host that stalls while the arm state is stale
+        // must not hide that from the controller).
         const uint16_t seq = cmd.sequence;
-        cmd = modbus_map::failsafe_command(modbus_map::kReasonPipelineStale);
+        cmd = modbus_map::failsafe_command(static_cast<uint16_t>(modbus_map::kReasonPipelineStale | cmd.failsafe_reasons));
         cmd.sequence = seq;
       }
       cmd.heartbeat = ++heartbeat;

@@ -1,6 +1,7 @@
 #include "host/pipeline/detect.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace tg::pipeline {
 
@@ -13,26 +14,59 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
 
   // 1. Envelope: the points of the zone ahead near the swept envelope, with their clearances.
   ws.zone.clear();
+  ws.corridor.clear();
   // Exact distances are left to the filter, for the few points that may be candidates.
-  d.sweep = env.sweep(map, path, watch_m, 0.0, ws.zone);
+  d.sweep = env.sweep(map, path, watch_m, 0.0, ws.zone, &ws.corridor);
   if (d.sweep.non_finite > 0) {
     // A map with NaNs comes from a broken stage upstream: no guess, the caller commands the fail-safe.
     d.problem = "dense map has " + std::to_string(d.sweep.non_finite) + " non-finite point(s)";
     return d;
   }
-  // 2. Spatial filter: inside the inflated envelope, or standing proud of the lining in the band.
+  // 2. Spatial filter: inside the inflated envelope, or standing proud of the lining in the band
+  // (seeds); standing out of the lining less clearly (support: an object's lower part).
   d.filter = cluster::spatial_filter(ws.zone, env, band_m, cfg.filter);
-  // 3. Clustering, in track coordinates (along the path, across it).
+  // 3. Clustering, in track coordinates (along the path, across it); a cluster needs seeds.
   ws.cluster_points.clear();
+  ws.seeds.clear();
+  ws.scales.clear();
   for (const auto& c : d.filter.candidates) {
     const auto& z = ws.zone[c.zone_index];
     ws.cluster_points.emplace_back(z.s_m, z.y_m, z.z_m);
+    ws.seeds.push_back(c.seed ? 1 : 0);
+    ws.scales.push_back(cluster::range_scale(cfg.cluster, z.ahead_m));
   }
-  const cluster::Clusters clusters = cluster::euclidean_clusters(ws.cluster_points, cfg.cluster);
+  const cluster::Clusters clusters = cluster::euclidean_clusters(ws.cluster_points, cfg.cluster, ws.seeds, ws.scales);
   d.clusters = static_cast<int>(clusters.members.size());
   // 4. Features of each cluster.
   features::Context ctx{map, ws.zone, d.filter.candidates, &env, chainage_m, path.curvature_per_m};
   d.obstacles = features::describe(clusters, ctx, cfg.features);
+  // 5. Blockers: clusters in the retraction corridors (noise-free by the same clustering).
+  ws.cluster_points.clear();
+  ws.scales.clear();
+  for (const auto& z : ws.corridor) {
+    ws.cluster_points.emplace_back(z.s_m, z.y_m, z.z_m);
+    ws.scales.push_back(cluster::range_scale(cfg.cluster, z.ahead_m));
+  }
+  const cluster::Clusters blocking = cluster::euclidean_clusters(ws.cluster_points, cfg.cluster, {}, ws.scales);
+  for (const auto& members : blocking.members) {
+    features::Obstacle b;
+    b.points = static_cast<int>(members.size());
+    double s_lo = INFINITY, s_hi = -INFINITY, ahead = INFINITY, dir = 0;
+    const size_t step = std::max<size_t>(1, members.size() / 48);
+    for (size_t k = 0; k < members.size(); ++k) {
+      const auto& z = ws.corridor[members[k]];
+      s_lo = std::min(s_lo, static_cast<double>(z.s_m));
+      s_hi = std::max(s_hi, static_cast<double>(z.s_m));
+      ahead = std::min(ahead, static_cast<double>(z.ahead_m));
+      dir += z.direction;
+      if (k % step == 0) b.profile_yz_m.emplace_back(z.y_m, z.z_m);
+    }
+    b.direction = static_cast<int8_t>(dir >= 0 ? 1 : -1);
+    b.chainage_near_m = chainage_m + s_lo;
+    b.chainage_far_m = chainage_m + s_hi;
+    b.distance_ahead_m = ahead;
+    d.blockers.push_back(std::move(b));
+  }
   return d;
 }
 

@@ -26,13 +26,19 @@ struct Detection {
   cluster::FilterResult filter;
   int clusters = 0;
   std::vector<features::Obstacle> obstacles;  // one per cluster, largest first (not yet tracked or decided)
+  // What lies in the actuators' retraction corridors (clusters of corridor points): not intruding, but
+  // a retraction must not run into it (profile and chainage span only).
+  std::vector<features::Obstacle> blockers;
   std::string problem;                        // why the map cannot be trusted ("" when it can)
 };
 
 // Buffers reused across cycles (no allocation in the steady state).
 struct DetectionWorkspace {
   std::vector<envelope::ZonePoint> zone;
+  std::vector<envelope::ZonePoint> corridor;
   std::vector<Eigen::Vector3f> cluster_points;
+  std::vector<uint8_t> seeds;
+  std::vector<float> scales;
 };
 
 Detection detect_obstacles(std::span<const densify::DensePoint> map, const envelope::SweptEnvelope& envelope,

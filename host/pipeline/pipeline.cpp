@@ -5,9 +5,19 @@
 #include <limits>
 
 namespace tg::pipeline {
+namespace {
+
+// The envelope watches the corridors the actuators can retract through.
+envelope::EnvelopeConfig with_corridors(envelope::EnvelopeConfig e, const decision::DecisionConfig& d) {
+  e.corridor_travel_m = d.max_retraction_mm * 1e-3;
+  return e;
+}
+
+}  // namespace
+
 Pipeline::Pipeline(PipelineConfig config)
     : config_(std::move(config)),
-      envelope_(config_.envelope),
+      envelope_(with_corridors(config_.envelope, config_.decision)),
       tracker_(config_.tracking),
       decision_(config_.decision, config_.envelope),
       ego_(config_.ego_motion),
@@ -83,7 +93,7 @@ CycleOutput Pipeline::process(const CycleInput& in) {
   out.obstacles = std::move(detection.obstacles);
   tracker_.update(out.obstacles, in.time_ns);
   // 10. Decision: risk levels, the retraction that restores clearance + margin, held until passed.
-  out.command = decision_.update(out.obstacles, in.motion, in.time_ns);
+  out.command = decision_.update(out.obstacles, in.motion, in.time_ns, detection.blockers);
   return out;
 }
 

@@ -11,7 +11,7 @@ roi:
     - {name: arm, min_m: [-1.0, -3.0, 4.45], max_m: [1.0, 3.0, 8.6]}
 envelope:
   margin_m: 0.03
-  monitor_band_m: 0.06         # lining is 0.10 from the antennas: keep the band inside that gap
+  monitor_band_m: 0.08         # lining is 0.10 from the antennas; its noise in the band is told apart by the lining model
   zone_ahead_m: [3, 20]
   arm_x_extent_m: [-0.75, 0.75]
   actuators:
@@ -29,6 +29,13 @@ envelope:
     - name: antenna_3
       retract_direction: [-0.0888, -0.9961]
       contour_m: [-1.445, 8.211, -1.692, 8.248, -1.941, 8.275, -2.19, 8.292, -2.44, 8.3, -2.442, 8.05, -1.487, 7.965]
+  # The lining between the antennas is part of the 5 m detection width: watched, never acted on.
+  # Strips 100-250 mm from the lining over the gaps (53.7-62.5 and 71.6-80.4 deg about the arch centre).
+  monitor_contours:
+    - name: gap_1_2
+      contour_m: [1.234, 7.074, 1.036, 7.214, 0.833, 7.346, 0.626, 7.470, 0.413, 7.586, 0.344, 7.453, 0.551, 7.340, 0.754, 7.219, 0.952, 7.090, 1.145, 6.953]
+    - name: gap_2_3
+      contour_m: [-0.507, 7.976, -0.738, 8.049, -0.971, 8.112, -1.207, 8.166, -1.445, 8.211, -1.470, 8.063, -1.238, 8.019, -1.008, 7.966, -0.780, 7.905, -0.554, 7.834]
 decision:
   step_mm: 10
   min_hold_s: 1.0

@@ -1,6 +1,13 @@
 # Risk-detection benchmark (issue 5): envelope + filter + clustering + features vs PCL's
 # EuclideanClusterExtraction + MomentOfInertiaEstimation. `tg-bench-risk` is the one command; it is not
-# part of ctest (a bounded smoke run is: tg_bench_risk_smoke).
+# part of ctest (a bounded smoke run is: tg_bench_risk_smoke). `tg-risk-study` runs a scenario in
+# process (sim LiDARs -> pipeline -> arm model) and scores it like tg-eval: tuning and the
+# first-warning distance study.
+add_executable(tg-risk-study risk_study.cpp)
+target_compile_definitions(tg-risk-study PRIVATE TG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(tg-risk-study PRIVATE tg_eval_core tg_head_core tg_arm_sim_core tg_host_core
+  nlohmann_json::nlohmann_json CLI11::CLI11 tg_build_flags)
+
 find_package(PCL 1.10 QUIET COMPONENTS common search segmentation features)
 if(NOT PCL_FOUND)
   message(STATUS "PCL not found: the risk benchmark is not built")

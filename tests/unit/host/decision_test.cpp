@@ -22,6 +22,7 @@ features::Obstacle intrusion(double clearance_m, double distance_ahead_m, double
   o.actuator = 1;
   o.points = 10;
   o.clearance_m = clearance_m;
+  o.height_m = 0.06;  // stands 60 mm out of the lining
   o.distance_ahead_m = distance_ahead_m;
   o.chainage_near_m = chainage_m;
   o.chainage_far_m = chainage_m + 0.1;

@@ -31,6 +31,7 @@ features::Obstacle tracked(int32_t id, double clearance_m, double ahead_m, doubl
   o.points = 10;
   o.direction = static_cast<int8_t>(direction);
   o.clearance_m = clearance_m;
+  o.height_m = 0.06;
   o.distance_ahead_m = ahead_m;
   o.chainage_near_m = chainage_m;
   o.chainage_far_m = chainage_m + 0.1;
@@ -97,6 +98,23 @@ TEST(DecisionRisk, OneDecisionPerDirection) {
   EXPECT_TRUE(std::isinf(c.assessments[0].time_to_reach_s));
 }
 
+TEST(DecisionRisk, ALowBumpClearOfTheEnvelopeIsNothingToWatch) {
+  Decision d(DecisionConfig{}, two_actuators());
+  auto bump = tracked(1, 0.07, 8, 108);
+  bump.height_m = 0.025;  // what the lining's own noise makes
+  std::vector<features::Obstacle> obs{bump, tracked(2, 0.04, 9, 109)};
+  d.update(obs, {true, 100, 1.389, 1}, 0);
+  EXPECT_EQ(obs[0].track_id, 2);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_NOTICE);
+  EXPECT_EQ(obs[1].risk_level, +tg::obstacle::RISK_NONE);
+  // Inside the inflated envelope height does not matter: the lining itself may stand inwards.
+  auto lining = tracked(3, 0.01, 8, 108);
+  lining.height_m = 0.0;
+  obs = {lining};
+  EXPECT_EQ(d.update(obs, {true, 100, 1.389, 1}, 0).retraction_mm[1], 20);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_WARNING);
+}
+
 TEST(DecisionRisk, RetractionBeyondTheActuatorsTravelIsAnAlarm) {
   DecisionConfig cfg;
   cfg.max_retraction_mm = 100;
@@ -105,6 +123,54 @@ TEST(DecisionRisk, RetractionBeyondTheActuatorsTravelIsAnAlarm) {
   const Command c = d.update(obs, {true, 100, 1.389, 1}, 0);
   EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_ALARM);
   EXPECT_EQ(c.retraction_mm[1], 100);
+}
+
+// A mast (actuator 0) at y 0.9 .. 1.1, z 4.5 .. 6 retracting straight down, carrying an antenna at
+// y -0.5 .. 0.5, z 7.0 .. 7.2 that also retracts straight down.
+envelope::EnvelopeConfig mast_and_antenna() {
+  envelope::EnvelopeConfig c;
+  c.actuators.push_back({"arm", {{0.9, 4.5}, {1.1, 4.5}, {1.1, 6.0}, {0.9, 6.0}}, {0, -1}});
+  c.actuators.push_back({"antenna_1", {{-0.5, 7.0}, {0.5, 7.0}, {0.5, 7.2}, {-0.5, 7.2}}, {0, -1}});
+  c.margin_m = 0.03;
+  return c;
+}
+
+TEST(PlanRetraction, SomethingAboveTheAntennaIsClearedByTheAntennaAlone) {
+  const std::vector<Eigen::Vector2f> bolt{{0.0f, 7.21f}, {0.01f, 7.215f}, {0.0f, 7.25f}};
+  const Plan p = plan_retraction(bolt, mast_and_antenna(), 0.03, 10, 1000);
+  ASSERT_TRUE(p.feasible);
+  EXPECT_EQ(p.retraction_mm[0], 0);
+  EXPECT_EQ(p.retraction_mm[1], 20);  // 10 mm above the face: 20 mm more for the 30 mm margin
+}
+
+TEST(PlanRetraction, ATubeThroughTheAntennaNeedsTheArmOrCannotBeCleared) {
+  // A vertical tube at y = 0.2 from the vault down to z 5.0: moving the antenna down (1 m at most) does
+  // not clear it.
+  std::vector<Eigen::Vector2f> tube;
+  for (float z = 5.0f; z <= 7.6f; z += 0.05f) tube.emplace_back(0.2f, z);
+  auto env = mast_and_antenna();
+  EXPECT_FALSE(plan_retraction(tube, env, 0.03, 10, 1000).feasible);
+  // With an arm that swings the antennas sideways (retraction towards -y), the arm clears it once the
+  // antenna's right end is 30 mm left of the tube: 0.5 - 0.2 + 0.03 = 0.33 m.
+  env.actuators[0].retract_direction = {-1, 0};
+  const Plan p = plan_retraction(tube, env, 0.03, 10, 1000);
+  ASSERT_TRUE(p.feasible);
+  EXPECT_EQ(p.retraction_mm[0], 330);
+  EXPECT_EQ(p.retraction_mm[1], 0);
+  // The decision: a warning with that plan; where nothing clears it, an alarm and everything retracted.
+  Decision d(DecisionConfig{}, env);
+  features::Obstacle o = tracked(9, -0.1, 15, 115);
+  o.profile_yz_m = tube;
+  std::vector<features::Obstacle> obs{o};
+  const Command c = d.update(obs, {true, 100, 1.389, 1}, 0);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_WARNING);
+  EXPECT_EQ(c.retraction_mm[0], 330);
+  Decision stuck(DecisionConfig{}, mast_and_antenna());
+  obs = {o};
+  const Command s = stuck.update(obs, {true, 100, 1.389, 1}, 0);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_ALARM);
+  EXPECT_FALSE(s.assessments[0].clearable);
+  EXPECT_EQ(s.retraction_mm[0], 1000);
 }
 
 TEST(DecisionLogTest, EveryDecisionIsALineWithItsInputs) {

@@ -119,7 +119,9 @@ TEST(Generator, MakesEveryClassAtTheirRatesWithoutOverlaps) {
       EXPECT_GE(o.s_min(), b * g.block_m);
       EXPECT_LT(o.s_max(), (b + 1) * g.block_m);
       for (const auto& p : block) {
-        if (p.id != o.id) EXPECT_FALSE(obstacles_overlap(o, p)) << o.id << " and " << p.id;
+        if (p.id != o.id) {
+          EXPECT_FALSE(obstacles_overlap(o, p)) << o.id << " and " << p.id;
+        }
       }
     }
   }
@@ -169,7 +171,9 @@ TEST(Generator, ATenKilometreTunnelIsMadeLazilyInBoundedMemory) {
   EXPECT_GT(total, 190u);
   // Nothing generated lands on the listed obstacle, and the world beyond its length stays empty.
   for (const auto& o : w.obstacles_between(5000, 5100)) {
-    if (o.id != 1) EXPECT_FALSE(obstacles_overlap(o, fixed));
+    if (o.id != 1) {
+      EXPECT_FALSE(obstacles_overlap(o, fixed));
+    }
   }
   EXPECT_TRUE(w.obstacles_between(10001, 11000).empty());
 }

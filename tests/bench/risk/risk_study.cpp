@@ -1,0 +1,217 @@
+// In-process risk study (issue 5): a scenario through the simulator's LiDARs (the demo heads), the
+// host pipeline and the arm model, closed loop, without processes or LCM, scored by the same scorer
+// as tg-eval (host/tools/eval). Fast enough for many passes: the first-warning distance distribution
+// (issue 5 item 8) and tuning. Not a replacement for the scenario tests, which run the real processes.
+//   tg-risk-study --scenario FILE [--host FILE] [--heads F1,F2] [--duration-s S] [--seed N]
+//                 [--json FILE] [--decision-log FILE] [--quiet]
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "firmware/head/head_config.hpp"
+#include "firmware/sim/scenario.hpp"
+#include "firmware/sim/sim_lidar.hpp"
+#include "host/app/host_config.hpp"
+#include "host/decision/decision_log.hpp"
+#include "host/output/messages.hpp"
+#include "host/pipeline/pipeline.hpp"
+#include "host/tools/arm_sim/arm_model.hpp"
+#include "host/tools/eval/report.hpp"
+#include "host/tools/eval/scorer.hpp"
+#include "host/tools/eval/truth.hpp"
+#include "host/tools/eval/truth_file.hpp"
+
+namespace {
+
+using namespace tg;
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string x; std::getline(in, x, ',');)
+    if (!x.empty()) out.push_back(x);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"tg-risk-study: a scenario through sim LiDARs + host pipeline + arm model, in process, scored"};
+  std::string scenario_path, host_path = std::string(TG_SOURCE_DIR) + "/deploy/config/demo/host.yaml", heads_arg = "F1,F2";
+  std::string json_path, decision_log_path;
+  double duration_s = 0;
+  uint64_t seed = 0;
+  bool quiet = false, open_loop = false, print_arm = false;
+  double probe_chainage = NAN, probe_y = 0, probe_z = 0;
+  app.add_option("--scenario", scenario_path, "scenario file")->required();
+  app.add_option("--host", host_path, "host configuration (default: the demo's)");
+  app.add_option("--heads", heads_arg, "demo heads to simulate (deploy/config/demo/head-<id>.yaml)");
+  app.add_option("--duration-s", duration_s, "simulated seconds (default: until the train leaves the tunnel)");
+  app.add_option("--seed", seed, "added to every LiDAR's noise seed (another draw of the same world)");
+  app.add_option("--json", json_path, "write the score as JSON");
+  app.add_option("--decision-log", decision_log_path, "write the decision log (JSON lines)");
+  app.add_flag("--open-loop", open_loop, "the arm stays at the working position (clearances as if not avoided)");
+  app.add_flag("--quiet", quiet, "print only the requirement table");
+  app.add_flag("--print-arm", print_arm, "print the true clearance of every obstacle alongside the arm, per cycle");
+  app.add_option("--probe", probe_chainage, "print the watched points near this chainage every cycle (debugging)");
+  app.add_option("--probe-y", probe_y, "... near this lateral position (track y)");
+  app.add_option("--probe-z", probe_z, "... and height");
+  CLI11_PARSE(app, argc, argv);
+
+  sim::Scenario scenario = sim::load_scenario(scenario_path);
+  sim::ConstantSpeedMotion motion = scenario.motion;
+  motion.epoch_ns = 1'000'000'000'000LL;
+  motion.time_scale = 1.0;
+  const sim::TunnelWorld world(scenario.world_config());
+  host::HostConfig host = host::load_host_config(host_path);
+  host.pipeline.head_end.clear();
+  std::vector<std::unique_ptr<sim::SimLidar>> lidars;
+  std::vector<std::string> head_ids = split(heads_arg);
+  std::vector<Eigen::Isometry3d> mounts;
+  for (const auto& id : head_ids) {
+    head::HeadConfig hc = head::load_head_config(std::string(TG_SOURCE_DIR) + "/deploy/config/demo/head-" + id + ".yaml");
+    hc.lidar.sim.seed += seed;
+    lidars.push_back(std::make_unique<sim::SimLidar>(world, hc.lidar.sim, hc.lidar.vehicle_from_lidar, motion));
+    mounts.push_back(hc.lidar.vehicle_from_lidar);
+    host.pipeline.head_end[id] = id[0] == 'F' ? 1 : -1;
+  }
+  host.pipeline.track_curvature_per_m = world.alignment().curvature_per_m();
+  pipeline::Pipeline pipe(host.pipeline);
+  armsim::ArmModel arm(armsim::ArmModelConfig{});
+  eval::TruthModel truth_model(world, motion, host.pipeline.envelope);
+  std::unique_ptr<decision::DecisionLog> dlog;
+  if (!decision_log_path.empty()) {
+    std::remove(decision_log_path.c_str());
+    dlog = std::make_unique<decision::DecisionLog>(decision_log_path);
+  }
+
+  eval::TruthRecord truth;
+  auto& h = truth.header;
+  h.scenario = scenario.name;
+  h.epoch_ns = motion.epoch_ns;
+  h.curvature_per_m = world.alignment().curvature_per_m();
+  h.start_chainage_m = motion.start_chainage_m;
+  h.speed_m_s = motion.speed_m_s;
+  h.direction = motion.direction;
+  h.profile = motion.profile();
+  h.zone_near_m = host.pipeline.envelope.zone_near_m;
+  h.zone_far_m = host.pipeline.envelope.zone_far_m;
+  h.margin_m = host.pipeline.envelope.margin_m;
+  h.arm_front_x_m = host.pipeline.envelope.arm_front_x_m;
+  h.arm_rear_x_m = host.pipeline.envelope.arm_rear_x_m;
+  h.width_min_deg = truth_model.width_min_deg();
+  h.width_max_deg = truth_model.width_max_deg();
+  h.width_arc_m = truth_model.width_arc_m();
+  h.rate_hz = 10;
+  eval::SystemRun run;
+
+  const double length_m = scenario.length_m;
+  int64_t frames = 0;
+  uint16_t sequence = 0;
+  std::array<int32_t, 4> reported{};
+  for (int64_t n = 0;; ++n) {
+    const int64_t start_ns = lidars.front()->frame_start_ns(n);
+    const int64_t end_ns = start_ns + 100'000'000;
+    if (duration_s > 0 && end_ns > motion.epoch_ns + static_cast<int64_t>(duration_s * 1e9)) break;
+    const double s_now = motion.chainage_at(end_ns);
+    if (s_now > length_m - 25 || s_now < -5) break;  // the train leaves the tunnel
+    // The arm: the controller follows the last command at its rate; the host reads its position.
+    arm.step(end_ns);
+    const auto rep = arm.report();
+    for (size_t a = 0; a < 4; ++a) reported[a] = open_loop ? 0 : rep.retraction_mm[a];
+    std::vector<ingest::AssembledFrame> assembled(lidars.size());
+    pipeline::CycleInput in;
+    for (size_t k = 0; k < lidars.size(); ++k) {
+      const lidar::LidarFrame f = lidars[k]->frame(n);
+      auto& a = assembled[k];
+      a.head_id = head_ids[k];
+      a.frame_id = n;
+      a.start_ns = f.start_ns;
+      a.duration_ns = f.duration_ns;
+      a.vehicle_from_lidar = mounts[k];
+      a.points.reserve(f.points.size());
+      for (const auto& p : f.points) a.points.push_back({Eigen::Vector3f(p.x_m, p.y_m, p.z_m), p.time_offset_ns, p.reflectivity, p.tag});
+      in.frames.push_back(&a);
+    }
+    in.time_ns = end_ns;
+    in.motion = {true, s_now, std::abs(motion.velocity_at(end_ns)), motion.direction_at(end_ns)};
+    in.retraction_mm = reported;
+    in.track_curvature_per_m = world.alignment().curvature_per_m();
+    const pipeline::CycleOutput out = pipe.process(in);
+    ++frames;
+    if (std::isfinite(probe_chainage) && std::abs(probe_chainage - s_now) < 22) {
+      // The same detection again, to look at its intermediate points near the probe.
+      static envelope::SweptEnvelope probe_env(host.pipeline.envelope);
+      static pipeline::DetectionWorkspace ws;
+      const auto d = pipeline::detect_obstacles(pipe.dense_map(), probe_env, {out.direction, out.curvature_per_m}, s_now,
+                                                host.pipeline.detection, ws);
+      std::vector<int> cand_of(ws.zone.size(), -1);
+      for (size_t c = 0; c < d.filter.candidates.size(); ++c) cand_of[d.filter.candidates[c].zone_index] = static_cast<int>(c);
+      int shown = 0;
+      std::printf("probe cycle %ld: %.2f m ahead\n", static_cast<long>(n), probe_chainage - s_now - 0.75);
+      for (size_t i = 0; i < ws.zone.size(); ++i) {
+        const auto& z = ws.zone[i];
+        if (std::abs(z.s_m + s_now - probe_chainage) > 0.3 || std::hypot(z.y_m - probe_y, z.z_m - probe_z) > 0.15) continue;
+        if (z.clearance_m > 0.09 && cand_of[i] < 0) continue;
+        const int c = cand_of[i];
+        std::printf("   s %+.3f y %.3f z %.3f slot %d clr %.3f %s", z.s_m + s_now - probe_chainage, z.y_m, z.z_m, z.frame_slot, z.clearance_m,
+                    c >= 0 ? "CAND" : "");
+        if (c >= 0) std::printf(" lining %.3f sigma %.4f proud %.3f", d.filter.candidates[c].lining_clearance_m,
+                                d.filter.candidates[c].lining_sigma_m, d.filter.candidates[c].proud_m);
+        std::printf("\n");
+        if (++shown > 40) break;
+      }
+    }
+    const uint16_t reasons = out.problem.empty() ? 0 : modbus_map::kReasonBadInput;
+    auto cmd = output::to_host_command(out, ++sequence, reasons);
+    cmd.heartbeat = static_cast<uint16_t>(n);
+    arm.command(cmd, end_ns);
+    run.lists.push_back(output::to_obstacle_list(out, n));
+    run.risks.push_back(output::to_risk_decision(out, n));
+    if (dlog) dlog->write({end_ns, n, out.problem.empty() ? "ok" : out.problem, in.motion, out.curvature_per_m, reported,
+                           out.map_points, out.margin_m, &out.obstacles, &out.command});
+    // Truth at the cycle's time, with the arm as it is.
+    std::vector<const eval::TruthObstacle*> fresh;
+    truth_model.obstacles_near(s_now - 20.0, s_now + 30.0, &fresh);
+    for (const auto* o : fresh) truth.obstacles[o->id] = *o;
+    const int dir = motion.direction_at(end_ns) != 0 ? motion.direction_at(end_ns) : motion.direction;
+    truth.samples.push_back(truth_model.sample(end_ns, reported, true, dir));
+    if (print_arm) {
+      for (const auto& o : truth.samples.back().obstacles) {
+        if (!o.at_arm) continue;
+        std::printf("arm at %.2f (retraction %d %d %d %d): obstacle %d clearance %+.0f mm (actuator %d)\n", s_now, reported[0],
+                    reported[1], reported[2], reported[3], o.id, o.clearance_arm_m * 1e3, o.actuator);
+      }
+    }
+    if (!quiet && n % 50 == 0) {
+      std::fprintf(stderr, "t %5.1f s  chainage %7.2f  map %6d  zone %6ld  candidates %4ld  obstacles %3zu  retraction %d %d %d %d  %s\n",
+                   static_cast<double>(end_ns - motion.epoch_ns) * 1e-9, s_now, out.map_points, static_cast<long>(out.sweep.watched),
+                   static_cast<long>(out.candidate_points), out.obstacles.size(), out.command.retraction_mm[0],
+                   out.command.retraction_mm[1], out.command.retraction_mm[2], out.command.retraction_mm[3], out.problem.c_str());
+    }
+  }
+  truth.ended = true;
+  const eval::Score score = eval::score(truth, run);
+  std::printf("%s", eval::table_text(score).c_str());
+  if (!quiet) {
+    for (const auto& o : score.obstacles) {
+      std::printf("  obstacle %3d %-20s width %5.1f mm  protrusion %5.1f mm  clearance %+6.1f mm  det %d warn %d  first det %5.1f m  "
+                  "first warn %5.1f m  pos %5.1f mm  vol %+6.1f %%  clr %+5.1f mm  class %.2f  arm %+6.1f mm\n",
+                  o.id, o.kind.c_str(), o.width_m * 1e3, o.protrusion_m * 1e3, o.clearance_working_m * 1e3, o.detected, o.warned,
+                  o.first_detection_m, o.first_warning_m, o.position_error_m * 1e3, o.volume_error * 100, o.clearance_error_m * 1e3,
+                  o.class_accuracy, o.min_clearance_arm_m * 1e3);
+    }
+    for (const auto& f : score.false_detections)
+      std::printf("  false detection at chainage %.2f, t %.1f s, %d reports, max risk %d\n", f.chainage_m, f.t_s, f.reports, f.max_risk);
+  }
+  if (!json_path.empty()) std::ofstream(json_path) << eval::to_json(score).dump(2) << "\n";
+  std::fprintf(stderr, "%ld frames\n", static_cast<long>(frames));
+  return 0;
+}
