@@ -83,6 +83,7 @@ DecisionConfig parse_decision_config(config::Node& n) {
   c.reaction_s = n.number("reaction_s", {0, 10, "s"}, c.reaction_s);
   c.min_points = static_cast<int>(n.integer("min_points", {1, 10000}, c.min_points));
   c.hysteresis_m = n.number("hysteresis_m", {0, 0.1, "m"}, c.hysteresis_m);
+  c.clearance_allowance_m = n.number("clearance_allowance_m", {0, 0.1, "m"}, c.clearance_allowance_m);
   c.notice_min_height_m = n.number("notice_min_height_m", {0, 1, "m"}, c.notice_min_height_m);
   c.log_path = n.text("log_path", std::string());
   n.finish();
@@ -157,7 +158,7 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
     } else {
       // Retract by the shortfall from the working position, in whole steps; with a profile, the
       // retraction of every actuator that clears it (which may be the arm's, or none).
-      const double needed_m = std::max(0.0, -a.inflated_clearance_m);
+      const double needed_m = std::max(0.0, config_.clearance_allowance_m - a.inflated_clearance_m);
       const int32_t steps = static_cast<int32_t>(std::ceil(needed_m * 1000.0 / config_.step_mm - 1e-9));
       a.needed_mm = steps * config_.step_mm;
       a.plan_mm = {};
@@ -177,7 +178,8 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
           if (m.hi_m < lo || m.lo_m > hi) continue;
           joint.insert(joint.end(), m.profile.begin(), m.profile.end());
         }
-        const Plan plan = plan_retraction(joint, envelope_, margin, config_.step_mm, config_.max_retraction_mm);
+        const Plan plan = plan_retraction(joint, envelope_, margin + config_.clearance_allowance_m, config_.step_mm,
+                                          config_.max_retraction_mm);
         a.clearable = plan.feasible;
         // Not clearable: everything as far as it goes (the operator is alarmed to stop the train).
         a.plan_mm = plan.feasible ? plan.retraction_mm : std::array<int32_t, 4>{};

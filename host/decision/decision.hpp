@@ -39,6 +39,11 @@ struct DecisionConfig {
   double reaction_s = 0.30;          // detection-to-motion latency budget
   int min_points = 3;                // fewer points than this are not an obstacle
   double hysteresis_m = 0.005;       // leave warning only above this inflated clearance
+  // The retraction restores clearance + margin + this allowance for the error of the measured
+  // clearance: the few points of a thin object do not reach its tip (a 10 mm bolt's top was measured
+  // 13 mm short at 3 m, the last look), and the reference system's avoidance error is 1-2 cm. What
+  // warns is unchanged (an intrusion into the inflated envelope); only how far the arm goes.
+  double clearance_allowance_m = 0.0;
   double notice_min_height_m = 0.035;  // clear of the inflated envelope, an obstacle less proud of the
                                        // lining than this is nothing to watch (risk none): the lining's
                                        // own noise makes such clusters, the requirement starts at 60 mm
@@ -57,7 +62,7 @@ struct Motion {
 // What the decision made of one obstacle (the inputs the log records with the command).
 struct Assessment {
   double inflated_clearance_m = 0;  // clearance to the inflated envelope at the working position
-  int32_t needed_mm = 0;            // retraction of its nearest actuator that restores clearance + margin, whole steps
+  int32_t needed_mm = 0;            // retraction of its nearest actuator that restores clearance + margin (+ allowance), whole steps
   std::array<int32_t, 4> plan_mm{}; // the retraction of every actuator that clears it (plan_retraction)
   bool clearable = true;            // some retraction within the actuators' travel clears it
   double time_to_reach_s = 0;       // at the current speed (infinite at standstill)

@@ -40,6 +40,7 @@ decision:
   step_mm: 10
   min_hold_s: 1.0
   min_points: 3
+  clearance_allowance_m: 0.02  # measured clearance error (a thin object's tip is under-sampled): retract this much more
 safety:
   head_silent_ms: 300
   odometry_stale_ms: 300

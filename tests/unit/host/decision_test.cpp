@@ -41,6 +41,21 @@ TEST(Decision, RetractsByShortfallPlusMarginInWholeSteps) {
   EXPECT_NE(c.reason.find("antenna_1"), std::string::npos) << c.reason;
 }
 
+TEST(Decision, TheAllowanceForTheMeasuredClearanceRetractsFurtherButWarnsTheSame) {
+  DecisionConfig cfg;
+  cfg.clearance_allowance_m = 0.02;
+  Decision d(cfg, envelope_config());
+  // 13 mm measured (a thin bolt whose tip its points do not reach): 30 - 13 + 20 = 37 -> 40 mm.
+  std::vector<features::Obstacle> obs{intrusion(0.013, 12, 112)};
+  EXPECT_EQ(d.update(obs, {true, 100, 1.389, 1}, 0).retraction_mm[1], 40);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_WARNING);
+  // Clear of the inflated envelope, the allowance does not make a warning of it.
+  Decision d2(cfg, envelope_config());
+  obs = {intrusion(0.035, 12, 112)};
+  EXPECT_EQ(d2.update(obs, {true, 100, 1.389, 1}, 0).retraction_mm[1], 0);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_NOTICE);
+}
+
 TEST(Decision, ClearanceAboveMarginNeedsNoAction) {
   Decision d(DecisionConfig{}, envelope_config());
   std::vector<features::Obstacle> obs{intrusion(0.05, 12, 112)};

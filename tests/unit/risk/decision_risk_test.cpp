@@ -143,6 +143,19 @@ TEST(PlanRetraction, SomethingAboveTheAntennaIsClearedByTheAntennaAlone) {
   EXPECT_EQ(p.retraction_mm[1], 20);  // 10 mm above the face: 20 mm more for the 30 mm margin
 }
 
+TEST(PlanRetraction, TheDecisionPlansAgainstTheProfileWithTheAllowance) {
+  DecisionConfig cfg;
+  cfg.clearance_allowance_m = 0.02;
+  Decision d(cfg, mast_and_antenna());
+  features::Obstacle o = tracked(5, 0.01, 12, 112);
+  o.profile_yz_m = {{0.0f, 7.21f}, {0.01f, 7.215f}, {0.0f, 7.25f}};
+  std::vector<features::Obstacle> obs{o};
+  const Command c = d.update(obs, {true, 100, 1.389, 1}, 0);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_WARNING);
+  EXPECT_EQ(c.retraction_mm[0], 0);
+  EXPECT_EQ(c.retraction_mm[1], 40);  // 10 mm above the face: 20 for the margin + 20 for the allowance
+}
+
 TEST(PlanRetraction, ATubeThroughTheAntennaNeedsTheArmOrCannotBeCleared) {
   // A vertical tube at y = 0.2 from the vault down to z 5.0: moving the antenna down (1 m at most) does
   // not clear it.
