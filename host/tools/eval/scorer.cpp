@@ -93,6 +93,34 @@ struct Matched {
   double seen_ahead_m;  // where the reported part is: its (matched, so true) centroid ahead of the arm
 };
 
+bool counted(const Matched& m, const TruthHeader& h) { return m.seen_ahead_m >= h.zone_near_m - 0.5 && m.seen_ahead_m <= h.zone_far_m + 0.5; }
+
+// The obstacle's clearance as the system reported it in one cycle against the truth: a large obstacle
+// (a catenary frame, an anchor section) crosses the watched band in several places and is reported as
+// several parts, each with the clearance of that part, while the truth is the least clearance of the
+// whole obstacle in the zone. So the comparison is per cycle: the least clearance of its reports
+// (what the decision acts on) against the truth's least. The reports are in time order.
+struct CycleClearance {
+  double error_m, error_now_m;  // reported - true, at the working position and at the arm's pose
+};
+std::vector<CycleClearance> cycle_clearances(const std::vector<Matched>& ms, const TruthHeader& h) {
+  std::vector<CycleClearance> out;
+  for (size_t i = 0; i < ms.size();) {
+    size_t j = i;
+    double least = INFINITY, least_now = INFINITY;
+    const ObstacleState* truth = nullptr;
+    for (; j < ms.size() && ms[j].t_ns == ms[i].t_ns; ++j) {
+      if (!counted(ms[j], h) || !ms[j].truth.in_zone) continue;
+      least = std::min(least, ms[j].report->clearance_mm * 1e-3);
+      least_now = std::min(least_now, ms[j].report->clearance_now_mm * 1e-3);
+      truth = &ms[j].truth;
+    }
+    if (truth) out.push_back({least - truth->clearance_zone_m, least_now - truth->clearance_zone_now_m});
+    i = j;
+  }
+  return out;
+}
+
 }  // namespace
 
 Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cfg) {
@@ -211,7 +239,7 @@ Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cf
     std::vector<double> pos, size, vol, clr, cls;
     for (const auto& m : matched[id]) {
       // Only what is reported in the zone counts (with half a metre for the part's extent).
-      if (m.seen_ahead_m < h.zone_near_m - 0.5 || m.seen_ahead_m > h.zone_far_m + 0.5) continue;
+      if (!counted(m, h)) continue;
       if (++sc.reports == 1) sc.first_detection_m = m.seen_ahead_m;
       if (sc.reports >= cfg.min_reports) sc.detected = true;
       // A warning counts while the part that intrudes is still at least the near edge ahead.
@@ -231,9 +259,9 @@ Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cf
       } else {
         pos.push_back(m.geometry_distance_m);
       }
-      if (m.truth.in_zone) clr.push_back(m.report->clearance_mm * 1e-3 - m.truth.clearance_zone_m);
       cls.push_back(m.report->obstacle_class == t.obstacle_class ? 1.0 : 0.0);
     }
+    for (const auto& c : cycle_clearances(matched[id], h)) clr.push_back(c.error_m);
     if (!sc.detected) sc.first_detection_m = NAN;
     sc.position_error_m = median(pos);
     sc.size_error_m = median(size);
@@ -322,16 +350,16 @@ Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cf
     auto sc = scores.find(id);
     if (sc == scores.end()) continue;
     const auto& t = truth.obstacles.at(id);
+    for (const auto& c : cycle_clearances(ms, h)) {
+      clr_all.push_back(c.error_m);
+      clr_now_all.push_back(c.error_now_m);
+    }
     for (const auto& m : ms) {
-      if (m.seen_ahead_m < h.zone_near_m - 0.5 || m.seen_ahead_m > h.zone_far_m + 0.5) continue;
+      if (!counted(m, h)) continue;
       if (t.compact && !t.recess) {
         const Eigen::Vector3d c_v(m.report->centroid_mm[0] * 1e-3, m.report->centroid_mm[1] * 1e-3, m.report->centroid_mm[2] * 1e-3);
         pos_all.push_back((c_v - m.truth.centroid_vehicle_m).norm());
         if (t.volume_m3 > 0) vol_all.push_back((m.report->volume_cm3 * 1e-6 - t.volume_m3) / t.volume_m3);
-      }
-      if (m.truth.in_zone) {
-        clr_all.push_back(m.report->clearance_mm * 1e-3 - m.truth.clearance_zone_m);
-        clr_now_all.push_back(m.report->clearance_now_mm * 1e-3 - m.truth.clearance_zone_now_m);
       }
       cls_all.push_back(m.report->obstacle_class == t.obstacle_class ? 1.0 : 0.0);
     }

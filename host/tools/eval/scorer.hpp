@@ -57,7 +57,7 @@ struct ObstacleScore {
   double position_error_m = NAN;        // medians over its reports (compact: centroid; else distance to its geometry)
   double size_error_m = NAN;            // compact only: largest edge-length difference
   double volume_error = NAN;            // compact only: (reported - true) / true
-  double clearance_error_m = NAN;       // reported - true clearance in the zone, at the same arm pose
+  double clearance_error_m = NAN;       // per cycle: least reported clearance of its parts - true least clearance in the zone
   double class_accuracy = NAN;          // share of its reports with the right class
   double min_clearance_arm_m = NAN;     // true clearance of the arm when alongside it (negative: hit)
 };

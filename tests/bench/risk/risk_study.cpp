@@ -3,7 +3,7 @@
 // as tg-eval (host/tools/eval). Fast enough for many passes: the first-warning distance distribution
 // (issue 5 item 8) and tuning. Not a replacement for the scenario tests, which run the real processes.
 //   tg-risk-study --scenario FILE [--host FILE] [--heads F1,F2] [--duration-s S] [--seed N]
-//                 [--json FILE] [--decision-log FILE] [--quiet]
+//                 [--json FILE] [--decision-log FILE] [--reports FILE] [--quiet]
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -40,12 +40,52 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
+// Every report in the track frame beside the truth of the obstacle whose geometry its centroid is
+// nearest (as the scorer matches, within 0.3 m), for studying the features' errors one by one.
+void write_reports(const std::string& path, const eval::SystemRun& run, const eval::TruthRecord& truth, const sim::Alignment& alignment,
+                   const sim::ConstantSpeedMotion& motion) {
+  std::ofstream out(path);
+  size_t sample = 0;
+  for (const auto& l : run.lists) {
+    const double s_v = motion.chainage_at(l.timestamp_ns);
+    while (sample + 1 < truth.samples.size() && truth.samples[sample].t_ns < l.timestamp_ns) ++sample;
+    for (const auto& o : l.obstacles) {
+      const Eigen::Vector3d c_v(o.centroid_mm[0] * 1e-3, o.centroid_mm[1] * 1e-3, o.centroid_mm[2] * 1e-3);
+      const Eigen::Vector3d p = alignment.track_from_local(s_v, c_v);
+      const eval::TruthObstacle* best = nullptr;
+      double best_d = 0.30;
+      for (const auto& [id, t] : truth.obstacles) {
+        if (t.s_max_m < p.x() - 2.0 || t.s_min_m > p.x() + 2.0) continue;
+        double d = INFINITY;
+        for (const auto& part : t.parts) d = std::min(d, sim::signed_distance(part, p));
+        if (std::max(d, 0.0) <= best_d) best_d = std::max(d, 0.0), best = &t;
+      }
+      nlohmann::json j{{"t_s", static_cast<double>(l.timestamp_ns - motion.epoch_ns) * 1e-9}, {"track_m", {p.x(), p.y(), p.z()}},
+                       {"ahead_m", o.distance_ahead_mm * 1e-3}, {"size_m", {o.size_mm[0] * 1e-3, o.size_mm[1] * 1e-3, o.size_mm[2] * 1e-3}},
+                       {"volume_m3", o.volume_cm3 * 1e-6}, {"class", o.obstacle_class}, {"points", o.points},
+                       {"clearance_m", o.clearance_mm * 1e-3}, {"track_id", o.track_id}, {"risk", o.risk_level}};
+      if (best) {
+        j["id"] = best->id;
+        j["true_class"] = best->obstacle_class;
+        j["true_centroid_m"] = {best->centroid_m.x(), best->centroid_m.y(), best->centroid_m.z()};
+        j["true_size_m"] = {best->size_m.x(), best->size_m.y(), best->size_m.z()};
+        j["true_volume_m3"] = best->volume_m3;
+        j["compact"] = best->compact;
+        if (sample < truth.samples.size())
+          for (const auto& st : truth.samples[sample].obstacles)
+            if (st.id == best->id && st.in_zone) j["true_clearance_m"] = st.clearance_zone_m;
+      }
+      out << j.dump() << "\n";
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"tg-risk-study: a scenario through sim LiDARs + host pipeline + arm model, in process, scored"};
   std::string scenario_path, host_path = std::string(TG_SOURCE_DIR) + "/deploy/config/demo/host.yaml", heads_arg = "F1,F2";
-  std::string json_path, decision_log_path;
+  std::string json_path, decision_log_path, reports_path;
   double duration_s = 0;
   uint64_t seed = 0;
   bool quiet = false, open_loop = false, print_arm = false;
@@ -57,6 +97,8 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "added to every LiDAR's noise seed (another draw of the same world)");
   app.add_option("--json", json_path, "write the score as JSON");
   app.add_option("--decision-log", decision_log_path, "write the decision log (JSON lines)");
+  app.add_option("--reports", reports_path,
+                 "write every report with the truth of the obstacle whose geometry its centroid is nearest (JSON lines; feature errors)");
   app.add_flag("--open-loop", open_loop, "the arm stays at the working position (clearances as if not avoided)");
   app.add_flag("--quiet", quiet, "print only the requirement table");
   app.add_flag("--print-arm", print_arm, "print the true clearance of every obstacle alongside the arm, per cycle");
@@ -212,6 +254,7 @@ int main(int argc, char** argv) {
       std::printf("  false detection at chainage %.2f, t %.1f s, %d reports, max risk %d\n", f.chainage_m, f.t_s, f.reports, f.max_risk);
   }
   if (!json_path.empty()) std::ofstream(json_path) << eval::to_json(score).dump(2) << "\n";
+  if (!reports_path.empty()) write_reports(reports_path, run, truth, world.alignment(), motion);
   std::fprintf(stderr, "%ld frames\n", static_cast<long>(frames));
   return 0;
 }

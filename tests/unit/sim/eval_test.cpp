@@ -218,5 +218,51 @@ TEST(Scorer, DetectionsWarningsErrorsAndFalseAlarmsOfAScriptedRun) {
   EXPECT_EQ(row("false alarms").pass, "no");
 }
 
+// A large obstacle crosses the watched band in several places and is reported in parts, each with
+// the clearance of its own part: the obstacle's clearance is the least of its reports in a cycle,
+// which is what the truth's least clearance is compared with (not every part's).
+TEST(Scorer, ClearanceOfAnObstacleReportedInPartsIsTheLeastOfItsParts) {
+  const sim::TunnelWorld world(sim::default_double_track_section(), {bolt(1, 30.0, 67.0, 0.01, 0.14)});
+  sim::ConstantSpeedMotion m;
+  m.epoch_ns = 0;
+  m.speed_m_s = 2.0;
+  const auto env = demo_envelope();
+  TruthModel model(world, m, env);
+  TruthRecord r;
+  r.header.epoch_ns = 0;
+  r.header.speed_m_s = 2.0;
+  r.header.zone_near_m = env.zone_near_m;
+  r.header.zone_far_m = env.zone_far_m;
+  SystemRun run;
+  for (int64_t t = 0; t <= 12'000'000'000; t += 100'000'000) {
+    r.samples.push_back(model.sample(t, {0, 0, 0, 0}, true, 1));
+    tg::obstacle_list l{};
+    l.timestamp_ns = t;
+    for (const auto& o : r.samples.back().obstacles) {
+      if (o.distance_ahead_m > 18.0 || o.distance_ahead_m < 3.0) continue;
+      for (int part = 0; part < 2; ++part) {  // its nearest part 4 mm off the truth, and a part 200 mm further
+        tg::obstacle rep{};
+        for (int k = 0; k < 3; ++k) rep.centroid_mm[k] = static_cast<int32_t>(std::lround(o.centroid_vehicle_m[k] * 1000));
+        rep.clearance_mm = static_cast<int32_t>(std::lround(o.clearance_zone_m * 1000)) + (part == 0 ? 4 : 200);
+        rep.clearance_now_mm = rep.clearance_mm;
+        l.obstacles.push_back(rep);
+      }
+    }
+    l.nobstacles = static_cast<int32_t>(l.obstacles.size());
+    run.lists.push_back(l);
+  }
+  for (const auto* o : model.obstacles_near(-100, 100)) r.obstacles[o->id] = *o;
+  const Score s = score(r, run);
+  ASSERT_EQ(s.obstacles.size(), 1u);
+  EXPECT_GT(s.obstacles[0].reports, 100);
+  EXPECT_NEAR(s.obstacles[0].clearance_error_m, 0.004, 0.001);
+  for (const auto& row : s.rows) {
+    if (row.requirement.rfind("avoidance", 0) == 0) {
+      EXPECT_EQ(row.pass, "yes") << row.measured;
+      EXPECT_NE(row.measured.find("median signed +0.4 cm"), std::string::npos) << row.measured;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tg::eval
