@@ -65,10 +65,11 @@ TEST(Scenario, RaisedObjects) {
   REQUIRE_RUN(r, d);
   // The three that intrude are warned 3-20 m ahead; the wide ones from 15 m on.
   EXPECT_EQ(pass(r, "raised objects, cables intruding"), "yes");
-  EXPECT_WARNED_AT_LEAST(r, 2, 3.0);
+  EXPECT_WARNED_AT_LEAST(r, 2, 10.0);  // the 10 mm bolt 100 mm proud: 16.1-16.4 m
   EXPECT_WARNED_AT_LEAST(r, 3, 15.0);
   EXPECT_WARNED_AT_LEAST(r, 6, 15.0);
   EXPECT_EQ(pass(r, "no collision"), "yes");
+  EXPECT_EQ(pass(r, "safety margin"), "yes");  // the 10 mm bolt 100 mm proud: 40 mm (tg-risk-study)
   for (int id : {3, 6}) {
     EXPECT_LE(number(obstacle(r, id), "position_error_m"), 0.10) << id;
     EXPECT_LE(std::abs(number(obstacle(r, id), "clearance_error_m")), 0.06) << id;
@@ -84,6 +85,7 @@ TEST(Scenario, Cables) {
   EXPECT_EQ(pass(r, "special cables"), "yes");
   EXPECT_LE(std::abs(number(obstacle(r, 3), "clearance_error_m")), 0.04);
   EXPECT_EQ(pass(r, "no collision"), "yes");
+  EXPECT_EQ(pass(r, "safety margin"), "yes");
   EXPECT_EQ(r.score["false_alarms"].get<int>(), 0);
 }
 
@@ -93,6 +95,8 @@ TEST(Scenario, CatenaryFrames) {
   REQUIRE_RUN(r, d);
   EXPECT_WARNED_AT_LEAST(r, 1, 15.0);
   EXPECT_WARNED_AT_LEAST(r, 2, 15.0);
+  EXPECT_EQ(pass(r, "no collision"), "yes");
+  EXPECT_EQ(pass(r, "safety margin"), "yes");
   EXPECT_EQ(r.score["false_alarms"].get<int>(), 0);
 }
 
@@ -100,7 +104,10 @@ TEST(Scenario, AnchorSection) {
   const double d = 14.0;
   const auto r = run("anchor_section", d, 15024);
   REQUIRE_RUN(r, d);
-  EXPECT_WARNED_AT_LEAST(r, 1, 3.0);
+  EXPECT_WARNED_AT_LEAST(r, 1, 5.0);  // 7.6-8.7 m
+  // No collision is not asserted: no retraction within the actuators' travel clears this anchor
+  // (tests/unit/risk/anchor_reach_test.cpp); the train must stop (README.md, "Known shortfalls").
+  EXPECT_EQ(r.score["false_alarms"].get<int>(), 0);
 }
 
 TEST(Scenario, CrossSectionChanges) {
@@ -111,9 +118,11 @@ TEST(Scenario, CrossSectionChanges) {
   // 120 mm narrowing is.
   EXPECT_TRUE(obstacle(r, 1).value("detected", false));
   EXPECT_GE(number(obstacle(r, 1), "first_detection_m"), 10.0);
+  EXPECT_WARNED_AT_LEAST(r, 1, 10.0);  // 19.6 m
   EXPECT_FALSE(obstacle(r, 2).value("warned", true));
-  EXPECT_WARNED_AT_LEAST(r, 3, 3.0);
+  EXPECT_WARNED_AT_LEAST(r, 3, 10.0);  // 20.0 m
   EXPECT_EQ(pass(r, "no collision"), "yes");
+  EXPECT_EQ(pass(r, "safety margin"), "yes");
   EXPECT_EQ(r.score["false_alarms"].get<int>(), 0);
 }
 
@@ -133,6 +142,8 @@ TEST(Scenario, MixedShort) {
   EXPECT_EQ(pass(r, "raised objects, cables intruding"), "yes");
   EXPECT_EQ(pass(r, "raised objects >= 5 mm"), "yes");
   EXPECT_LE(number(obstacle(r, 1000000002), "position_error_m"), 0.05);  // a 15 mm bracket, 93 mm proud
+  EXPECT_EQ(pass(r, "no collision"), "yes");
+  EXPECT_EQ(pass(r, "safety margin"), "yes");
   EXPECT_LE(r.score["false_alarms"].get<int>(), 1);
 }
 
