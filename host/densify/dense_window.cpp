@@ -11,6 +11,10 @@ WindowConfig parse_window_config(config::Node& n) {
   WindowConfig c;
   c.frames = static_cast<int>(n.integer("frames", {1, 100}, c.frames));
   c.max_points_per_frame = static_cast<int>(n.integer("max_points_per_frame", {1000, 5'000'000}, c.max_points_per_frame));
+  c.approach_evidence = n.boolean("approach_evidence", c.approach_evidence);
+  c.evidence_max_age_s = n.number("evidence_max_age_s", {0.1, 120.0}, c.evidence_max_age_s);
+  c.evidence_max_points = static_cast<int>(n.integer("evidence_max_points", {1000, 5'000'000}, c.evidence_max_points));
+  c.evidence_far_m = n.number("evidence_far_m", {1.0, 200.0}, c.evidence_far_m);
   n.finish();
   return c;
 }
@@ -20,12 +24,55 @@ DenseWindow::DenseWindow(WindowConfig config) : config_(config), slots_(static_c
 void DenseWindow::clear() {
   count_ = 0;
   newest_ = 0;
+  evidence_.clear();
+  evidence_points_ = 0;
+  evidence_kept_ns_ = std::numeric_limits<int64_t>::min();
 }
 
 size_t DenseWindow::points() const {
-  size_t n = 0;
+  size_t n = evidence_points_;
   for (size_t k = 0; k < count_; ++k) n += slots_[(newest_ + slots_.size() - k) % slots_.size()].xyz_m.size();
   return n;
+}
+
+std::pair<size_t, size_t> DenseWindow::leaving_range() const {
+  if (!config_.approach_evidence || count_ < slots_.size()) return {0, 0};
+  const Slot& oldest = slots_[(newest_ + 1) % slots_.size()];
+  if (oldest.time_ns == evidence_kept_ns_) return {0, 0};
+  size_t first = 0;
+  for (size_t k = 0; k + 1 < count_; ++k) first += slots_[(newest_ + slots_.size() - k) % slots_.size()].xyz_m.size();
+  return {first, first + oldest.xyz_m.size()};
+}
+
+void DenseWindow::keep_evidence(std::span<const DensePoint> map, std::span<const uint32_t> indices,
+                                const Eigen::Isometry3d& world_from_vehicle) {
+  const auto [first, last] = leaving_range();
+  if (first == last) return;
+  const Slot& oldest = slots_[(newest_ + 1) % slots_.size()];
+  evidence_kept_ns_ = oldest.time_ns;
+  Slot batch;
+  batch.time_ns = oldest.time_ns;
+  batch.world_from_vehicle = world_from_vehicle;  // the points are in the map's vehicle frame
+  for (uint32_t i : indices) {
+    if (i < first || i >= last || i >= map.size()) continue;
+    const DensePoint& p = map[i];
+    batch.xyz_m.push_back(p.xyz_m);
+    batch.reflectivity.push_back(p.reflectivity);
+    batch.tag.push_back(p.tag);
+    batch.head_end.push_back(p.head_end);
+  }
+  evidence_points_ += batch.xyz_m.size();
+  evidence_.push_back(std::move(batch));
+  prune_evidence(newest_ns());
+}
+
+void DenseWindow::prune_evidence(int64_t now_ns) {
+  const auto max_age_ns = static_cast<int64_t>(config_.evidence_max_age_s * 1e9);
+  while (!evidence_.empty() && (now_ns - evidence_.front().time_ns > max_age_ns ||
+                                evidence_points_ > static_cast<size_t>(config_.evidence_max_points))) {
+    evidence_points_ -= evidence_.front().xyz_m.size();
+    evidence_.pop_front();
+  }
 }
 
 int64_t DenseWindow::newest_ns() const { return count_ ? slots_[newest_].time_ns : std::numeric_limits<int64_t>::min(); }
@@ -66,6 +113,7 @@ InsertStatus DenseWindow::insert(const FramePoints& f) {
   if (joins) return status == InsertStatus::kTruncated ? status : InsertStatus::kJoined;
   newest_ = s;
   count_ = std::min(count_ + 1, slots_.size());
+  prune_evidence(f.time_ns);
   return status;
 }
 
@@ -81,6 +129,13 @@ void DenseWindow::dense_map(const Eigen::Isometry3d& world_from_vehicle, int64_t
     for (size_t i = 0; i < slot.xyz_m.size(); ++i) {
       out.push_back({now_from_frame * slot.xyz_m[i], age, slot.reflectivity[i], slot.tag[i], slot.head_end[i],
                      static_cast<uint8_t>(k)});
+    }
+  }
+  for (const Slot& batch : evidence_) {
+    const Eigen::Isometry3f now_from_batch = (now_from_world * batch.world_from_vehicle).cast<float>();
+    const auto age = static_cast<int32_t>(std::clamp<int64_t>(time_ns - batch.time_ns, INT32_MIN, INT32_MAX));
+    for (size_t i = 0; i < batch.xyz_m.size(); ++i) {
+      out.push_back({now_from_batch * batch.xyz_m[i], age, batch.reflectivity[i], batch.tag[i], batch.head_end[i], kEvidenceSlot});
     }
   }
 }

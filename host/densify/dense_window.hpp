@@ -2,11 +2,21 @@
 // the current vehicle frame with each point's age. Frames are stored in their own vehicle frame with
 // their pose (float points, double poses: no precision lost kilometres down the track). Memory is
 // bounded: N slots, each capped at max_points_per_frame, reused as the window slides.
+//
+// Approach-long evidence (optional): a thin object collects a fraction of a point per frame far ahead
+// (a 5 mm bolt about 0.3 points per 10-frame window at 20 m), and what lies ahead of the arm stays
+// ahead until the arm reaches it. So the points of the frame about to leave the window that lie near
+// the envelope ahead (the caller selects them: keep_evidence) are kept, track-fixed (world frame), and
+// handed out with the window until they are older than evidence_max_age_s. Bounded by
+// evidence_max_points (oldest batches dropped first).
 #pragma once
 
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <deque>
+#include <limits>
+#include <span>
 #include <vector>
 
 namespace tg::config {
@@ -21,12 +31,18 @@ struct DensePoint {
   uint8_t reflectivity;
   uint8_t tag;
   int8_t head_end;         // +1 end A, -1 end B
-  uint8_t frame_slot;      // 0 = newest frame
+  uint8_t frame_slot;      // 0 = newest frame; kEvidenceSlot: kept beyond the window
 };
+
+inline constexpr uint8_t kEvidenceSlot = 255;
 
 struct WindowConfig {
   int frames = 10;                      // N: the reference system's 24,000 -> 240,000
   int max_points_per_frame = 400'000;   // beyond: the frame is truncated (counted)
+  bool approach_evidence = false;       // keep the selected points of leaving frames (see above)
+  double evidence_max_age_s = 15.0;     // 20 m -> 3 m ahead at 5 km/h takes 12 s
+  int evidence_max_points = 300'000;
+  double evidence_far_m = 35.0;         // points up to this far ahead of the leading face are kept
 };
 
 WindowConfig parse_window_config(config::Node& node);
@@ -49,8 +65,18 @@ class DenseWindow {
   // Adds the newest frame, dropping the oldest once N are held; a frame of the newest one's time joins
   // its slot (N counts instants, each with every head's frame). Non-finite points are skipped.
   InsertStatus insert(const FramePoints& frame);
-  // Every held point in the vehicle frame of world_from_vehicle at time_ns (usually the newest frame).
+  // Every held point in the vehicle frame of world_from_vehicle at time_ns (usually the newest frame):
+  // the window's frames newest first, then the evidence (frame_slot kEvidenceSlot).
   void dense_map(const Eigen::Isometry3d& world_from_vehicle, int64_t time_ns, std::vector<DensePoint>& out) const;
+
+  // The points of the oldest frame in dense_map's output, [first, second), when the next new instant
+  // drops it (window full, approach evidence on, not kept yet); else an empty range.
+  std::pair<size_t, size_t> leaving_range() const;
+  // Keeps map[indices] (points of leaving_range() of the dense map made at world_from_vehicle) as
+  // evidence. Once per leaving frame (a second call for the same frame does nothing).
+  void keep_evidence(std::span<const DensePoint> map, std::span<const uint32_t> indices,
+                     const Eigen::Isometry3d& world_from_vehicle);
+  size_t evidence_points() const { return evidence_points_; }
 
   int frames() const { return static_cast<int>(count_); }
   size_t points() const;
@@ -67,7 +93,12 @@ class DenseWindow {
     std::vector<uint8_t> reflectivity, tag;
     std::vector<int8_t> head_end;
   };
+  void prune_evidence(int64_t now_ns);
+
   WindowConfig config_;
+  std::deque<Slot> evidence_;    // oldest first; each in the vehicle frame of its world_from_vehicle
+  size_t evidence_points_ = 0;
+  int64_t evidence_kept_ns_ = std::numeric_limits<int64_t>::min();  // the leaving frame last kept
   std::vector<Slot> slots_;  // ring
   size_t newest_ = 0;
   size_t count_ = 0;

@@ -101,3 +101,65 @@ TEST(DenseWindow, SkipsNonFinitePointsAndCapsFrameSize) {
 
 }  // namespace
 }  // namespace tg::densify
+
+namespace tg::densify {
+namespace {
+
+// Approach-long evidence: the selected points of the frame about to leave are kept track-fixed, once,
+// beyond the window, and dropped by age and by the cap.
+TEST(DenseWindow, ApproachEvidenceKeepsSelectedPointsOfLeavingFramesTrackFixed) {
+  WindowConfig c{3, 1000};
+  c.approach_evidence = true;
+  c.evidence_max_age_s = 0.5;
+  c.evidence_max_points = 1000;
+  DenseWindow w(c);
+  std::vector<DensePoint> map;
+  const auto pose = [](double x_m) { return frame(0, x_m, 0).world_from_vehicle; };
+  for (int k = 0; k < 3; ++k) w.insert(frame(100'000'000LL * k, 0.1 * k, 10));
+  // Window full: the oldest frame (k = 0, 10 points, the last ones of the map) is leaving.
+  w.dense_map(pose(0.2), 200'000'000, map);
+  ASSERT_EQ(map.size(), 30u);
+  const auto [first, last] = w.leaving_range();
+  ASSERT_EQ(first, 20u);
+  ASSERT_EQ(last, 30u);
+  const std::vector<uint32_t> keep{21, 25, 3 /* not of the leaving frame: ignored */};
+  w.keep_evidence(map, keep, pose(0.2));
+  EXPECT_EQ(w.evidence_points(), 2u);
+  w.keep_evidence(map, keep, pose(0.2));  // the same leaving frame again: nothing more
+  EXPECT_EQ(w.evidence_points(), 2u);
+  EXPECT_EQ(w.leaving_range().first, w.leaving_range().second);
+
+  // The next frame drops k = 0 from the window; its two kept points stay where they were on the track.
+  w.insert(frame(300'000'000, 0.3, 10));
+  w.dense_map(pose(0.3), 300'000'000, map);
+  ASSERT_EQ(map.size(), 32u);
+  for (size_t i = 30; i < 32; ++i) {
+    EXPECT_EQ(map[i].frame_slot, kEvidenceSlot);
+    EXPECT_NEAR(map[i].xyz_m.x(), 10.0f - 0.3f, 1e-5f);  // seen 10 m ahead of x = 0, now at x = 0.3
+    EXPECT_EQ(map[i].age_ns, 300'000'000);
+  }
+  // Older than evidence_max_age_s: gone.
+  for (int k = 4; k < 10; ++k) w.insert(frame(100'000'000LL * k, 0.1 * k, 10));
+  EXPECT_EQ(w.evidence_points(), 0u);
+}
+
+TEST(DenseWindow, ApproachEvidenceIsBoundedByItsCap) {
+  WindowConfig c{2, 1000};
+  c.approach_evidence = true;
+  c.evidence_max_age_s = 100;
+  c.evidence_max_points = 1000;
+  DenseWindow w(c);
+  std::vector<DensePoint> map;
+  std::vector<uint32_t> all(2000);
+  for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+  for (int k = 0; k < 50; ++k) {
+    w.insert(frame(100'000'000LL * k, 0.1 * k, 300));
+    w.dense_map(frame(0, 0.1 * k, 0).world_from_vehicle, 100'000'000LL * k, map);
+    w.keep_evidence(map, all, frame(0, 0.1 * k, 0).world_from_vehicle);
+    EXPECT_LE(w.evidence_points(), 1000u);
+  }
+  EXPECT_GE(w.evidence_points(), 700u);  // whole batches of 300 are dropped, oldest first
+}
+
+}  // namespace
+}  // namespace tg::densify
