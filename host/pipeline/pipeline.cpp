@@ -21,7 +21,14 @@ Pipeline::Pipeline(PipelineConfig config)
       tracker_(config_.tracking),
       decision_(config_.decision, config_.envelope),
       ego_(config_.ego_motion),
-      window_(config_.window) {}
+      window_(config_.window) {
+  if (config_.window.approach_evidence) {
+    envelope::EnvelopeConfig e = with_corridors(config_.envelope, config_.decision);
+    e.zone_near_m = 0.0;
+    e.zone_far_m = std::max(config_.window.evidence_far_m, e.zone_far_m);
+    evidence_envelope_.emplace(e);
+  }
+}
 
 CycleOutput Pipeline::process(const CycleInput& in) {
   CycleOutput out;
@@ -78,6 +85,23 @@ CycleOutput Pipeline::process(const CycleInput& in) {
   // The map is in the vehicle frame of the last accepted scan; its chainage is the odometry's then.
   const double map_age_s = static_cast<double>(in.time_ns - ego_.time_ns()) * 1e-9;
   const double map_chainage_m = in.motion.chainage_m - in.motion.direction * in.motion.speed_m_s * map_age_s;
+  // Approach-long evidence: what of the frame about to leave the window lies near the envelope ahead
+  // stays in the map (track-fixed) until it is too old.
+  if (evidence_envelope_) {
+    const auto [first, last] = window_.leaving_range();
+    if (first < last) {
+      evidence_zone_.clear();
+      evidence_corridor_.clear();
+      const double watch_m = std::max({config_.envelope.monitor_band_m, config_.envelope.margin_m,
+                                       config_.detection.filter.lining_window_m});
+      const std::span<const densify::DensePoint> leaving(dense_.data() + first, last - first);
+      evidence_envelope_->sweep(leaving, {out.direction, out.curvature_per_m}, watch_m, 0.0, evidence_zone_, &evidence_corridor_);
+      evidence_indices_.clear();
+      for (const auto* zone : {&evidence_zone_, &evidence_corridor_})
+        for (const auto& z : *zone) evidence_indices_.push_back(static_cast<uint32_t>(first + z.index));
+      window_.keep_evidence(dense_, evidence_indices_, ego_.world_from_vehicle());
+    }
+  }
   // 5-8. Envelope swept along the path ahead (both ends at standstill) -> spatial filter -> clustering
   // -> features.
   Detection detection = detect_obstacles(dense_, envelope_, {out.direction, out.curvature_per_m}, map_chainage_m,

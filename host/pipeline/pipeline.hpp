@@ -4,6 +4,7 @@
 
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,11 @@ class Pipeline {
   ego::EgoMotion ego_;
   densify::DenseWindow window_;
   std::vector<densify::DensePoint> dense_;
+  // Approach-long evidence: the zone from the leading face to window.evidence_far_m ahead selects what
+  // of a leaving frame is kept (the detection zone's points of later cycles and their lining).
+  std::optional<envelope::SweptEnvelope> evidence_envelope_;
+  std::vector<envelope::ZonePoint> evidence_zone_, evidence_corridor_;
+  std::vector<uint32_t> evidence_indices_;
   std::map<std::string, std::pair<int64_t, int64_t>> consumed_;  // head -> (boot, last frame id used)
 };
 
