@@ -85,6 +85,7 @@ DecisionConfig parse_decision_config(config::Node& n) {
   c.hysteresis_m = n.number("hysteresis_m", {0, 0.1, "m"}, c.hysteresis_m);
   c.clearance_allowance_m = n.number("clearance_allowance_m", {0, 0.1, "m"}, c.clearance_allowance_m);
   c.notice_min_height_m = n.number("notice_min_height_m", {0, 1, "m"}, c.notice_min_height_m);
+  c.notice_min_sightings = static_cast<int>(n.integer("notice_min_sightings", {1, 100}, c.notice_min_sightings));
   c.log_path = n.text("log_path", std::string());
   n.finish();
   return c;
@@ -142,6 +143,14 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
   const double speed = motion.valid ? motion.speed_m_s : 0.0;
   std::vector<Assessment> assessed(obstacles.size());
   std::map<int32_t, int8_t> risk_now;
+  // Sightings per track; tracks unseen for a while are forgotten (ids are never reused).
+  std::erase_if(sightings_, [&](const auto& e) { return time_ns - e.second.last_ns > 10'000'000'000LL; });
+  for (const auto& o : obstacles) {
+    if (o.track_id <= 0) continue;
+    auto& seen = sightings_[o.track_id];
+    if (seen.cycles == 0 || seen.last_ns != time_ns) ++seen.cycles;
+    seen.last_ns = time_ns;
+  }
   for (size_t i = 0; i < obstacles.size(); ++i) {
     auto& o = obstacles[i];
     auto& a = assessed[i];
@@ -154,7 +163,9 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
     const bool was_warning = o.track_id > 0 && track_risk_.count(o.track_id) && track_risk_[o.track_id] >= tg::obstacle::RISK_WARNING;
     const double enter = was_warning ? config_.hysteresis_m : 0.0;
     if (a.inflated_clearance_m >= enter) {
-      o.risk_level = o.height_m >= config_.notice_min_height_m ? tg::obstacle::RISK_NOTICE : tg::obstacle::RISK_NONE;
+      // Untracked (no history to confirm it by): a notice at once.
+      const bool confirmed = o.track_id <= 0 || sightings_[o.track_id].cycles >= config_.notice_min_sightings;
+      o.risk_level = o.height_m >= config_.notice_min_height_m && confirmed ? tg::obstacle::RISK_NOTICE : tg::obstacle::RISK_NONE;
     } else {
       // Retract by the shortfall from the working position, in whole steps; with a profile, the
       // retraction of every actuator that clears it (which may be the arm's, or none).

@@ -1,7 +1,8 @@
 // The arm decision: from the obstacles of a cycle, the risk level of each and overall, and the
 // retraction of each actuator that restores clearance plus the safety margin.
 //  - Risk: none (too few points, or clear of the inflated envelope and less proud of the lining than
-//    notice_min_height_m), notice (in the monitoring band, clear of the inflated envelope),
+//    notice_min_height_m, or a track not yet seen in notice_min_sightings cycles), notice (in the
+//    monitoring band, clear of the inflated envelope),
 //    warning (it reaches into the inflated envelope and the arm can retract in time), alarm (it does
 //    and the arm cannot: time to reach at the current speed is below reaction + retraction time, or
 //    the retraction needed exceeds the actuator's travel). A tracked obstacle at warning or above
@@ -47,6 +48,10 @@ struct DecisionConfig {
   double notice_min_height_m = 0.035;  // clear of the inflated envelope, an obstacle less proud of the
                                        // lining than this is nothing to watch (risk none): the lining's
                                        // own noise makes such clusters, the requirement starts at 60 mm
+  // Clear of the inflated envelope, a tracked obstacle is a notice only once seen in this many cycles:
+  // lining noise and edge effects make clusters that are seen once (17 of the 18 false detections
+  // over 1 km were single reports). An intrusion is acted on at first sight.
+  int notice_min_sightings = 2;
   std::string log_path;              // JSON lines of every decision (empty: not logged)
 };
 
@@ -130,6 +135,11 @@ class Decision {
   std::vector<HoldState> holds_;
   std::vector<Remembered> memory_;
   std::map<int32_t, int8_t> track_risk_;  // last risk of each tracked obstacle, for the hysteresis
+  struct Sightings {
+    int cycles = 0;
+    int64_t last_ns = 0;
+  };
+  std::map<int32_t, Sightings> sightings_;  // per track: in how many cycles it was seen
 };
 
 }  // namespace tg::decision

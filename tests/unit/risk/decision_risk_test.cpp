@@ -85,7 +85,9 @@ TEST(DecisionRisk, OneDecisionPerDirection) {
   Decision d(DecisionConfig{}, two_actuators());
   // At standstill both ends are watched: one obstacle ahead of each.
   std::vector<features::Obstacle> obs{tracked(1, 0.05, 8, 108, 1), tracked(2, -0.01, 6, 94, -1)};
-  const Command c = d.update(obs, {true, 100, 0, 0}, 0);
+  d.update(obs, {true, 100, 0, 0}, 0);  // the notice ahead of end A needs a second sighting
+  obs = {tracked(1, 0.05, 8, 108, 1), tracked(2, -0.01, 6, 94, -1)};
+  const Command c = d.update(obs, {true, 100, 0, 0}, kS / 10);
   ASSERT_GE(c.urgent[0], 0);
   ASSERT_GE(c.urgent[1], 0);
   EXPECT_EQ(obs[static_cast<size_t>(c.urgent[0])].track_id, 1);
@@ -104,6 +106,8 @@ TEST(DecisionRisk, ALowBumpClearOfTheEnvelopeIsNothingToWatch) {
   bump.height_m = 0.025;  // what the lining's own noise makes
   std::vector<features::Obstacle> obs{bump, tracked(2, 0.04, 9, 109)};
   d.update(obs, {true, 100, 1.389, 1}, 0);
+  obs = {bump, tracked(2, 0.04, 9, 109)};  // seen twice: a notice
+  d.update(obs, {true, 100, 1.389, 1}, kS / 10);
   EXPECT_EQ(obs[0].track_id, 2);
   EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_NOTICE);
   EXPECT_EQ(obs[1].risk_level, +tg::obstacle::RISK_NONE);
@@ -112,6 +116,28 @@ TEST(DecisionRisk, ALowBumpClearOfTheEnvelopeIsNothingToWatch) {
   lining.height_m = 0.0;
   obs = {lining};
   EXPECT_EQ(d.update(obs, {true, 100, 1.389, 1}, 0).retraction_mm[1], 20);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_WARNING);
+}
+
+TEST(DecisionRisk, ANoticeNeedsASecondSightingAnIntrusionDoesNot) {
+  Decision d(DecisionConfig{}, two_actuators());
+  // A 40 mm bump clear of the inflated envelope, seen once (a cluster of lining noise): nothing yet.
+  std::vector<features::Obstacle> obs{tracked(5, 0.06, 15, 115)};
+  obs[0].height_m = 0.04;
+  d.update(obs, {true, 100, 1.389, 1}, 0);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_NONE);
+  // Seen again (any later cycle, the track coasting between): a notice.
+  obs = {tracked(5, 0.06, 14, 115)};
+  obs[0].height_m = 0.04;
+  d.update(obs, {true, 100.5, 1.389, 1}, 3 * kS / 10);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_NOTICE);
+  // Two obstacles of one track in one cycle are one sighting.
+  obs = {tracked(6, 0.06, 15, 115), tracked(6, 0.06, 15, 115.2)};
+  d.update(obs, {true, 100.5, 1.389, 1}, 4 * kS / 10);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_NONE);
+  // An intrusion is acted on at first sight.
+  obs = {tracked(7, 0.0, 15, 115)};
+  EXPECT_EQ(d.update(obs, {true, 100.5, 1.389, 1}, 5 * kS / 10).retraction_mm[1], 30);
   EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_WARNING);
 }
 
