@@ -46,6 +46,8 @@ ClusterConfig parse_cluster_config(config::Node& n) {
   c.min_seeds = static_cast<int>(n.integer("min_seeds", {0, 100000}, c.min_seeds));
   c.range_scale_from_m = n.number("range_scale_from_m", {0.1, 100, "m"}, c.range_scale_from_m);
   c.max_range_scale = n.number("max_range_scale", {1, 10}, c.max_range_scale);
+  c.fragment_gap_m = n.number("fragment_gap_m", {0, 0.5, "m"}, c.fragment_gap_m);
+  c.fragment_max_m = n.number("fragment_max_m", {0, 5, "m"}, c.fragment_max_m);
   if (c.max_points < c.min_points) {
     throw config::Error(n.key_path("max_points"), std::to_string(c.max_points), "max_points >= min_points");
   }
@@ -150,6 +152,49 @@ Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterC
     if (k >= 0) out.members[static_cast<size_t>(k)].push_back(static_cast<uint32_t>(i));
   }
   return out;
+}
+
+void merge_fragments(Clusters& clusters, std::span<const Eigen::Vector3f> points, const ClusterConfig& config) {
+  if (config.fragment_gap_m <= 0 || clusters.members.size() < 2) return;
+  struct Box {
+    Eigen::Vector3f lo, hi;
+  };
+  std::vector<Box> box;
+  for (const auto& m : clusters.members) {
+    Box b{points[m.front()], points[m.front()]};
+    for (uint32_t i : m) {
+      b.lo = b.lo.cwiseMin(points[i]);
+      b.hi = b.hi.cwiseMax(points[i]);
+    }
+    box.push_back(b);
+  }
+  const Eigen::Vector3f gap_allowed(static_cast<float>(config.along_tolerance_m), static_cast<float>(config.fragment_gap_m),
+                                    static_cast<float>(config.fragment_gap_m));
+  const float max_extent = static_cast<float>(config.fragment_max_m);
+  // Greedy: join a pair whenever it qualifies, until none does (a handful of clusters per cycle).
+  for (bool joined = true; joined;) {
+    joined = false;
+    for (size_t a = 0; a < clusters.members.size(); ++a) {
+      for (size_t b = a + 1; b < clusters.members.size(); ++b) {
+        const Eigen::Vector3f gap = (box[b].lo - box[a].hi).cwiseMax(box[a].lo - box[b].hi).cwiseMax(0.0f);
+        if ((gap.array() > gap_allowed.array()).any()) continue;
+        const Box u{box[a].lo.cwiseMin(box[b].lo), box[a].hi.cwiseMax(box[b].hi)};
+        if ((u.hi - u.lo).maxCoeff() > max_extent) continue;
+        auto& into = clusters.members[a];
+        into.insert(into.end(), clusters.members[b].begin(), clusters.members[b].end());
+        box[a] = u;
+        clusters.members.erase(clusters.members.begin() + static_cast<long>(b));
+        box.erase(box.begin() + static_cast<long>(b));
+        joined = true;
+        --b;
+      }
+    }
+  }
+  std::stable_sort(clusters.members.begin(), clusters.members.end(), [](const auto& x, const auto& y) { return x.size() > y.size(); });
+  for (size_t k = 0; k < clusters.members.size(); ++k) {
+    std::sort(clusters.members[k].begin(), clusters.members[k].end());
+    for (uint32_t i : clusters.members[k]) clusters.label[i] = static_cast<int32_t>(k);
+  }
 }
 
 }  // namespace tg::cluster

@@ -34,6 +34,11 @@ struct ClusterConfig {
   // stay as they are.
   double range_scale_from_m = 8.0;
   double max_range_scale = 2.5;
+  // Fragments of one compact object (merge_fragments): clusters whose boxes come this close across
+  // the track (and within along_tolerance_m along it) join when the joined box is still no larger
+  // than fragment_max_m; 0: never.
+  double fragment_gap_m = 0.04;
+  double fragment_max_m = 0.25;
 };
 
 ClusterConfig parse_cluster_config(config::Node& node);
@@ -50,5 +55,13 @@ struct Clusters {
 Clusters euclidean_clusters(std::span<const Eigen::Vector3f> points, const ClusterConfig& config,
                             std::span<const uint8_t> seeds = {}, std::span<const float> scales = {});
 float range_scale(const ClusterConfig& config, double distance_ahead_m);
+
+// A bracket 40 mm wide a few metres ahead collects a few dozen points, which the 20 mm link across
+// the track (kept short so that two cables 50 mm apart stay two) splits into several clusters, each
+// reported with the centroid and size of its part. Clusters whose boxes (x along, y, z across) nearly
+// touch join while the joined box stays compact (fragment_max_m): cables and other long clusters are
+// never joined this way, and neither is anything that would make an object larger than a bracket.
+// Keeps the largest-first order and the labels.
+void merge_fragments(Clusters& clusters, std::span<const Eigen::Vector3f> points, const ClusterConfig& config);
 
 }  // namespace tg::cluster

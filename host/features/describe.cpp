@@ -25,6 +25,48 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+double quantile(std::vector<double> v, double q) {
+  const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+  return v[k];
+}
+
+// Where a compact object standing on the lining is, in track coordinates relative to its points' mean
+// (along the track, then the cross-section): the centre of its volume, not of the points, which show
+// only part of it.
+//  - Out of the lining: the lining (each point's foot, proud_m behind it) plus half its height; its
+//    lower part is not watched (the band) and its far side not seen, so the points sit near its top.
+//    The height here is its most proud point: a blended return (below) is always less proud than the
+//    surface it blends, and the range noise across the lining is a quarter of the range noise (the
+//    beams graze the lining at about 14 degrees), so the top is under-estimated, rarely over.
+//  - Along the track: the beams run nearly along the track, and a thin object's returns blend with the
+//    lining behind it (a 5 cm footprint on a 1 cm bolt), which puts them further along the beam, up to
+//    tens of centimetres; none come nearer than its face. So its face is a low quantile of the
+//    distance ahead, and its centre half a thickness further; the thickness along the track is not
+//    measurable through that spread and is taken as its width across (round or square footprint), at
+//    most the points' own span.
+// Its volume follows from the same measures: height (to its top) x width across x that thickness,
+// x pi / 4 for a round footprint. The box of the points instead takes the blended returns' spread
+// along the track for its thickness (several times a bolt's) and the watched part for its height.
+struct CompactShape {
+  double along_m, normal_m;               // centre minus the points' mean: along the track (ahead), out of the lining
+  double height_m, across_m, thickness_m;  // its extents: out of the lining, across, along the track
+};
+CompactShape compact_shape(const std::vector<double>& ahead_m, const std::vector<double>& proud_m, double across_m, double front_quantile) {
+  const double height_m = *std::max_element(proud_m.begin(), proud_m.end());
+  double mean_ahead = 0, mean_proud = 0;
+  for (double a : ahead_m) mean_ahead += a;
+  for (double p : proud_m) mean_proud += p;
+  mean_ahead /= static_cast<double>(ahead_m.size());
+  mean_proud /= static_cast<double>(proud_m.size());
+  const double front = quantile(ahead_m, front_quantile);
+  const double span = quantile(ahead_m, 1.0) - front;
+  const double thickness = std::min(across_m, span);
+  return {front + 0.5 * thickness - mean_ahead, 0.5 * height_m - mean_proud, height_m, across_m, thickness};
+}
+
+constexpr double kPi = 3.14159265358979323846;
+
 // Unit normal of the lining at a cross-section point, pointing towards the watched contours: minus the
 // gradient of their signed distance (finite differences).
 Eigen::Vector2d towards_envelope(const envelope::SweptEnvelope& env, const Eigen::Vector2d& yz) {
@@ -37,9 +79,9 @@ Eigen::Vector2d towards_envelope(const envelope::SweptEnvelope& env, const Eigen
 
 int8_t classify(const Obstacle& o, double along_m, double across_m, double slope, double proud_median_m,
                 bool intrusion_only, const FeatureConfig& c) {
-  if (intrusion_only && proud_median_m < c.lining_like_m && std::max(along_m, across_m) > c.compact_max_m) {
-    return tg::obstacle::CLASS_CROSS_SECTION_CHANGE;
-  }
+  // The lining itself (not proud of the local lining model) reaching into the envelope, however little
+  // of it a cluster holds: far ahead a change of cross-section is seen as a scatter of small patches.
+  if (intrusion_only && proud_median_m < c.lining_like_m) return tg::obstacle::CLASS_CROSS_SECTION_CHANGE;
   if (along_m >= c.long_m && along_m >= c.elongation * across_m && across_m <= c.thin_m) {
     return std::abs(slope) > c.slope ? tg::obstacle::CLASS_ANCHOR_SECTION : tg::obstacle::CLASS_CABLE;
   }
@@ -62,6 +104,7 @@ FeatureConfig parse_feature_config(config::Node& n) {
   c.compact_max_m = n.number("compact_max_m", {0.01, 10, "m"}, c.compact_max_m);
   c.lining_like_m = n.number("lining_like_m", {0, 0.5, "m"}, c.lining_like_m);
   c.flat_spread = n.number("flat_spread", {0, 10}, c.flat_spread);
+  c.front_quantile = n.number("front_quantile", {0, 0.5}, c.front_quantile);
   n.finish();
   return c;
 }
@@ -70,7 +113,7 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
   std::vector<Obstacle> out;
   out.reserve(clusters.members.size());
   std::vector<Eigen::Vector3d> xyz;
-  std::vector<double> clearance, clearance_now, proud, lining, sigma, seed_proud;
+  std::vector<double> clearance, clearance_now, proud, lining, sigma, seed_proud, ahead_of;
   for (const auto& members : clusters.members) {
     Obstacle o;
     o.points = static_cast<int>(members.size());
@@ -81,6 +124,7 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
     lining.clear();
     sigma.clear();
     seed_proud.clear();
+    ahead_of.clear();
     double s_lo = INFINITY, s_hi = -INFINITY, ahead = INFINITY;
     double sy = 0, sz = 0, ss = 0;
     bool intrusion_only = true;
@@ -104,6 +148,7 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
       s_lo = std::min(s_lo, static_cast<double>(z.s_m));
       s_hi = std::max(s_hi, static_cast<double>(z.s_m));
       ahead = std::min(ahead, static_cast<double>(z.ahead_m));
+      ahead_of.push_back(z.ahead_m);
       sy += z.y_m;
       sz += z.z_m;
       ss += z.s_m;
@@ -131,6 +176,7 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
     o.distance_ahead_m = ahead;
     o.chainage_near_m = ctx.chainage_m + s_lo;
     o.chainage_far_m = ctx.chainage_m + s_hi;
+    o.chainage_m = ctx.chainage_m + ss / n;
     // A cluster whose clearances spread no more than the range noise is one surface at one distance
     // (the lining standing inwards, a face parallel to the envelope): its median is the unbiased
     // estimate. Otherwise the nearest part counts: a low quantile, which noise biases low (safe side).
@@ -158,13 +204,31 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
     const Eigen::Vector3d normal = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0, n_yz.x(), n_yz.y());
     const double proud_median = median(seed_proud.empty() ? proud : seed_proud);
     const bool on_lining = !intrusion_only || proud_median >= cfg.lining_like_m;
-    o.volume_m3 = estimate_volume(xyz, on_lining ? normal : Eigen::Vector3d::Zero(), o.height_m).volume_m3;
+    const VolumeEstimate shape = estimate_volume(xyz, on_lining ? normal : Eigen::Vector3d::Zero(), o.height_m);
+    o.volume_m3 = shape.volume_m3;
 
     const double along = s_hi - s_lo;
     const double across = o.box.extent_m[1];
     const double var_s = sum_s2 / n - (sum_s / n) * (sum_s / n);
     const double slope = var_s > 1e-6 ? (sum_sh / n - (sum_s / n) * (sum_h / n)) / var_s : 0.0;
     o.obstacle_class = classify(o, along, across, slope, proud_median, intrusion_only, cfg);
+    if (o.obstacle_class == tg::obstacle::CLASS_RAISED_OBJECT && on_lining && n_yz.squaredNorm() > 0.5) {
+      // Its across width: the box's extent across the track and the lining normal.
+      const Eigen::Vector3d across_dir = normal.cross(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitX()).normalized();
+      double lo = INFINITY, hi = -INFINITY;
+      for (const auto& p : xyz) {
+        lo = std::min(lo, p.dot(across_dir));
+        hi = std::max(hi, p.dot(across_dir));
+      }
+      const CompactShape d = compact_shape(ahead_of, proud, hi - lo, cfg.front_quantile);
+      o.volume_m3 = d.height_m * d.across_m * d.thickness_m * (shape.round ? kPi / 4 : 1.0);
+      // Ahead is along the direction of travel; the path's heading turns it on a curve.
+      const Eigen::Vector3d forward = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(o.direction, 0, 0);
+      o.centroid_m += d.along_m * forward + d.normal_m * normal;
+      o.chainage_m += d.along_m * o.direction;
+      o.lateral_m += d.normal_m * n_yz.x();
+      o.vertical_m += d.normal_m * n_yz.y();
+    }
     // The profile: the nearest points first (they set the retraction), then a spread of the rest;
     // without those nearer than the robust clearance (noise, as for the clearance itself).
     std::sort(section.begin(), section.end(), [](const auto& a, const auto& b) { return a.first < b.first; });

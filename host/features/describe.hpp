@@ -36,6 +36,7 @@ struct FeatureConfig {
   double compact_max_m = 0.25;        // raised objects are no larger than this
   double lining_like_m = 0.015;       // a cluster whose median stands less than this out of the lining is the lining
   double flat_spread = 1.5;           // clearances spread (robust sigma) within this many noise sigmas: one surface
+  double front_quantile = 0.1;        // a compact object's face: this quantile of its points' distance ahead (describe.cpp)
 };
 
 FeatureConfig parse_feature_config(config::Node& node);

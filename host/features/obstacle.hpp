@@ -31,6 +31,7 @@ struct Obstacle {
   double vertical_m = 0;               // ... (track z, above rail top)
   double chainage_near_m = 0;          // track span of the obstacle
   double chainage_far_m = 0;
+  double chainage_m = 0;               // of its centroid (track-fixed, as lateral_m and vertical_m)
   int8_t risk_level = 0;               // tg::obstacle::RISK_*, set by the decision
   // Its cross-section (track y, z) where the arm will meet it: the points nearest the envelope and a
   // spread of the others (at most a few dozen). The decision poses the contours against it to find a

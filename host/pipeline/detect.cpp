@@ -35,7 +35,8 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
     ws.seeds.push_back(c.seed ? 1 : 0);
     ws.scales.push_back(cluster::range_scale(cfg.cluster, z.ahead_m));
   }
-  const cluster::Clusters clusters = cluster::euclidean_clusters(ws.cluster_points, cfg.cluster, ws.seeds, ws.scales);
+  cluster::Clusters clusters = cluster::euclidean_clusters(ws.cluster_points, cfg.cluster, ws.seeds, ws.scales);
+  cluster::merge_fragments(clusters, ws.cluster_points, cfg.cluster);
   d.clusters = static_cast<int>(clusters.members.size());
   // 4. Features of each cluster.
   features::Context ctx{map, ws.zone, d.filter.candidates, &env, chainage_m, path.curvature_per_m};

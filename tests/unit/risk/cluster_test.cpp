@@ -22,7 +22,9 @@ void expect_two_cables(double centre_distance_m, double noise_m) {
   auto a = risk_test::sample_bar_surface({5, 0.0, 7.5}, {1, 0, 0}, 2.0, 0.010, 400, noise_m, 1, true, {0, 0, -1});
   auto b = risk_test::sample_bar_surface({5, centre_distance_m, 7.5}, {1, 0, 0}, 2.0, 0.010, 400, noise_m, 2, true, {0, 0, -1});
   a.insert(a.end(), b.begin(), b.end());
-  const auto c = euclidean_clusters(to_float(a), ClusterConfig{});
+  const auto points = to_float(a);
+  auto c = euclidean_clusters(points, ClusterConfig{});
+  merge_fragments(c, points, ClusterConfig{});  // as the pipeline: long clusters are never joined
   ASSERT_EQ(c.members.size(), 2u);
   for (const auto& m : c.members) {  // each cluster is one cable, whole
     std::set<bool> which;
@@ -54,6 +56,29 @@ TEST(EuclideanCluster, SparseSmallObjectScatteredAlongTheBeamStaysOneCluster) {
   // Isotropic clustering at the cross-track tolerance would break it up.
   cfg.along_tolerance_m = cfg.tolerance_m;
   EXPECT_NE(euclidean_clusters(pts, cfg).members.size(), 1u);
+}
+
+TEST(EuclideanCluster, FragmentsOfABracketJoinTwoBoltsFarApartDoNot) {
+  // A 40 mm bracket seen as three sparse patches 25-30 mm apart across the track (further than the
+  // 20 mm link), and a bolt 0.3 m away along the arch.
+  std::vector<Eigen::Vector3f> pts;
+  for (float y : {-0.03f, 0.0f, 0.028f})
+    for (int i = 0; i < 4; ++i) pts.emplace_back(6.0f + 0.01f * static_cast<float>(i), y, 7.80f + 0.004f * static_cast<float>(i));
+  for (int i = 0; i < 4; ++i) pts.emplace_back(6.0f + 0.01f * static_cast<float>(i), 0.30f, 7.78f);
+  ClusterConfig cfg;
+  Clusters c = euclidean_clusters(pts, cfg);
+  ASSERT_EQ(c.members.size(), 4u);
+  merge_fragments(c, pts, cfg);
+  ASSERT_EQ(c.members.size(), 2u);
+  EXPECT_EQ(c.members[0].size(), 12u);
+  EXPECT_EQ(c.members[1].size(), 4u);
+  for (uint32_t i : c.members[0]) EXPECT_EQ(c.label[i], 0);
+  for (uint32_t i : c.members[1]) EXPECT_EQ(c.label[i], 1);
+  // Nothing is joined into something larger than a bracket.
+  cfg.fragment_max_m = 0.025;  // each patch alone is 30 mm long
+  c = euclidean_clusters(pts, cfg);
+  merge_fragments(c, pts, cfg);
+  EXPECT_EQ(c.members.size(), 4u);
 }
 
 TEST(EuclideanCluster, SmallClustersAreDroppedAndLabelled) {

@@ -4,8 +4,10 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
+#include "host/pipeline/detect.hpp"
 #include "tests/unit/risk/synthetic_tunnel.hpp"
 
 namespace tg::features {
@@ -69,6 +71,27 @@ TEST(Volume, BoxIsNotRound) {
   const VolumeEstimate v = estimate_volume(pts, Eigen::Vector3d::Zero(), 0);
   EXPECT_FALSE(v.round);
   EXPECT_NEAR(v.volume_m3 / size.prod(), 1.0, 0.05);
+}
+
+TEST(Position, TallBracketIsReportedAtItsVolumesCentreNotAtItsPointsMean) {
+  // A bracket 40 x 40 mm, 150 mm out of the lining above antenna 2 (lining at (0.0, 7.891)), 6 m ahead:
+  // the heads below see its inward face and its front, the band watches it from 20 mm above the
+  // lining: the points' mean sits centimetres inwards of its centre.
+  risk_test::SceneConfig scene;
+  const double lining_z = 7.891, x0 = 6.75, h = 0.150;
+  scene.boxes.push_back({{x0, -0.02, lining_z - h}, {x0 + 0.04, 0.02, lining_z + 0.02}});
+  envelope::SweptEnvelope env(risk_test::demo_envelope());
+  const auto map = risk_test::make_dense_map(scene);
+  pipeline::DetectionWorkspace ws;
+  const auto d = pipeline::detect_obstacles(map, env, {1, 0.0}, 100.0, pipeline::DetectionConfig{}, ws);
+  ASSERT_GE(d.obstacles.size(), 1u);
+  const auto& o = *std::max_element(d.obstacles.begin(), d.obstacles.end(), [](const auto& a, const auto& b) { return a.points < b.points; });
+  EXPECT_EQ(o.obstacle_class, 1);  // raised object
+  // Its centre: half way out of the lining (which is tilted 23 degrees here, so the inside part's
+  // centre lies a few millimetres off the box's), in the middle of its 40 mm along the track.
+  const Eigen::Vector3d centre(x0 + 0.02, 0.0, lining_z - 0.5 * h);
+  EXPECT_LT((o.centroid_m - centre).norm(), 0.012) << (o.centroid_m - centre).transpose();
+  EXPECT_NEAR(o.chainage_m, 100 + x0 + 0.02, 0.012);
 }
 
 }  // namespace
