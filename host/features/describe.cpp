@@ -44,7 +44,9 @@ double quantile(std::vector<double> v, double q) {
 //    tens of centimetres; none come nearer than its face. So its face is a low quantile of the
 //    distance ahead, and its centre half a thickness further; the thickness along the track is not
 //    measurable through that spread and is taken as its width across (round or square footprint), at
-//    most the points' own span.
+//    most the points' own span. Only for objects narrower than kBlendWidth (the beams' footprint a
+//    few metres ahead): a wider one returns pure echoes, whose noise is even about its surface, and a
+//    low quantile of those lies before its face (a catenary frame's tube was reported 7 cm before it).
 // Its volume follows from the same measures: height (to its top) x width across x that thickness,
 // x pi / 4 for a round footprint. The box of the points instead takes the blended returns' spread
 // along the track for its thickness (several times a bolt's) and the watched part for its height.
@@ -59,6 +61,8 @@ CompactShape compact_shape(const std::vector<double>& ahead_m, const std::vector
   for (double p : proud_m) mean_proud += p;
   mean_ahead /= static_cast<double>(ahead_m.size());
   mean_proud /= static_cast<double>(proud_m.size());
+  constexpr double kBlendWidth = 0.03;
+  if (across_m >= kBlendWidth) return {0.0, 0.5 * height_m - mean_proud, height_m, across_m, across_m};
   const double front = quantile(ahead_m, front_quantile);
   const double span = quantile(ahead_m, 1.0) - front;
   const double thickness = std::min(across_m, span);

@@ -4,28 +4,12 @@
 #include <cmath>
 #include <limits>
 
-#include <tg/obstacle.hpp>
-
 #include "common/config.hpp"
 
 namespace tg::tracking {
 namespace {
 
 double gap(double a_lo, double a_hi, double b_lo, double b_hi) { return std::max({0.0, a_lo - b_hi, b_lo - a_hi}); }
-
-// The value where the weights below and above it balance: one stray sighting (a cluster of blended
-// returns a few centimetres off) does not pull it, as it would a mean.
-double weighted_median(std::vector<std::pair<double, double>>& value_weight) {
-  std::sort(value_weight.begin(), value_weight.end());
-  double total = 0;
-  for (const auto& [v, w] : value_weight) total += w;
-  double below = 0;
-  for (const auto& [v, w] : value_weight) {
-    below += w;
-    if (below >= 0.5 * total) return v;
-  }
-  return value_weight.back().first;
-}
 
 }  // namespace
 
@@ -102,39 +86,17 @@ void Tracker::update(std::vector<features::Obstacle>& obstacles, int64_t time_ns
     t.y_c = b.y_c;
     t.z_c = b.z_c;
     t.last_ns = time_ns;
-    const bool compact = o.obstacle_class == tg::obstacle::CLASS_RAISED_OBJECT;
-    t.history.push_back({time_ns, o.clearance_m, compact, static_cast<double>(std::max(1, o.points)), o.chainage_m, o.lateral_m,
-                         o.vertical_m, o.volume_m3});
+    t.history.push_back({time_ns, o.clearance_m});
     while (!t.history.empty() && t.history.front().time_ns < time_ns - window_ns) t.history.pop_front();
     double sum = 0, sum2 = 0;
-    chainage_.clear();
-    lateral_.clear();
-    vertical_.clear();
-    volume_.clear();
     for (const auto& s : t.history) {
       sum += s.clearance_m;
       sum2 += s.clearance_m * s.clearance_m;
-      if (!s.compact) continue;
-      chainage_.emplace_back(s.chainage_m, s.weight);
-      lateral_.emplace_back(s.lateral_m, s.weight);
-      vertical_.emplace_back(s.vertical_m, s.weight);
-      volume_.emplace_back(s.volume_m3, s.weight);
     }
     const double k = static_cast<double>(t.history.size());
     o.track_id = t.id;
     o.clearance_mean_m = sum / k;
     o.clearance_std_m = k > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / k) / (k - 1))) : 0.0;
-    if (compact) {
-      // The centroid moves by the difference in track coordinates, which are the vehicle's axes to
-      // well under a millimetre over centimetres on any railway curve.
-      const Eigen::Vector3d shift(weighted_median(chainage_) - o.chainage_m, weighted_median(lateral_) - o.lateral_m,
-                                  weighted_median(vertical_) - o.vertical_m);
-      o.centroid_m += shift;
-      o.chainage_m += shift.x();
-      o.lateral_m += shift.y();
-      o.vertical_m += shift.z();
-      o.volume_m3 = weighted_median(volume_);
-    }
   }
 }
 

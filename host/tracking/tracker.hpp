@@ -3,10 +3,6 @@
 // Obstacles are associated in track-fixed coordinates (chainage, lateral, vertical), which do not
 // move as the train does: a detection joins the track whose box, grown by the gate, it overlaps,
 // nearest centroid first. A track not seen for max_coast_s, or passed by the arm, ends.
-// A raised object does not move on the track: its centroid and volume are reported as the median over
-// the same window of its sightings, weighted by their points (the nearer, denser sightings count
-// more), which averages the range noise and blending of the single dense maps without following a
-// stray sighting.
 // Stateful; time and chainage are inputs.
 #pragma once
 
@@ -41,9 +37,6 @@ class Tracker {
   struct Sample {
     int64_t time_ns;
     double clearance_m;
-    bool compact;                      // a raised object: the rest is averaged
-    double weight;                     // its points
-    double chainage_m, lateral_m, vertical_m, volume_m3;
   };
   struct Track {
     int32_t id;
@@ -55,7 +48,6 @@ class Tracker {
   };
   TrackerConfig config_;
   std::vector<Track> tracks_;
-  std::vector<std::pair<double, double>> chainage_, lateral_, vertical_, volume_;  // (value, weight), scratch
   int32_t next_id_ = 1;
 };
 

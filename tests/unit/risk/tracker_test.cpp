@@ -57,36 +57,6 @@ TEST(Tracker, ClearanceMeanAndStdOverTheLastThreeSeconds) {
   EXPECT_NEAR(last.clearance_mean_m, 0.0403, 1e-4);
 }
 
-TEST(Tracker, RaisedObjectsPositionAndVolumeAreItsSightingsWeightedMedian) {
-  Tracker t;
-  features::Obstacle last;
-  for (int k = 0; k < 20; ++k) {
-    // A bolt whose centroid jitters by 3 mm, once seen 20 cm off (a stray cluster of blended returns,
-    // few points); its volume estimate 12 cm3 with many points, 40 cm3 with few.
-    const bool stray = k == 5;
-    features::Obstacle o = seen(110.0, 0.0, 0.05);
-    o.obstacle_class = 1;  // raised object
-    o.chainage_m = 110.01 + (stray ? 0.20 : 0.003 * (k % 2 ? 1 : -1));
-    o.points = stray ? 4 : 20;
-    o.volume_m3 = stray ? 40e-6 : 12e-6;
-    o.centroid_m = Eigen::Vector3d(o.chainage_m - 100.0, o.lateral_m, o.vertical_m);
-    std::vector<features::Obstacle> obs{o};
-    t.update(obs, k * 100'000'000LL);
-    if (k == 5) EXPECT_NEAR(obs[0].chainage_m, 110.01, 0.004) << "the stray sighting does not move it";
-    last = obs[0];
-  }
-  EXPECT_NEAR(last.chainage_m, 110.01, 0.004);
-  EXPECT_NEAR(last.centroid_m.x(), 10.01, 0.004);  // the vehicle-frame centroid moves with it
-  EXPECT_NEAR(last.volume_m3, 12e-6, 1e-9);
-  // Other classes keep what this cycle measured (a cable's centroid is the part in view).
-  features::Obstacle cable = seen(110.0, 0.0, 0.05);
-  cable.obstacle_class = 2;
-  cable.chainage_m = 110.3;
-  std::vector<features::Obstacle> obs{cable};
-  t.update(obs, 21 * 100'000'000LL);
-  EXPECT_NEAR(obs[0].chainage_m, 110.3, 1e-12);
-}
-
 TEST(Tracker, TrackEndsWhenUnseenAndANewIdFollows) {
   Tracker t;
   std::vector<features::Obstacle> obs{seen(110, 0, 0.05)};
