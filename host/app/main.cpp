@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -178,7 +179,12 @@ int run_host(int argc, char** argv) {
       risk.failsafe = verdict.failsafe();
       risk.failsafe_reason = verdict.text;
       bus.publish(channel::kRisk, risk);
-      if (link) link->set_command(output::to_host_command(last_cycle, ++sequence, verdict.reasons), now);
+      // A command is as old as the frame it was made from: a host that falls behind (frames queued
+      // while it processes) must not pass its late commands off as fresh; the link replaces a command
+      // older than its limit by the fail-safe. (Aged from `now`, read before processing, it missed the
+      // queueing, and on a loaded machine the arm was commanded seconds late.)
+      const int64_t data_age_ns = std::max<int64_t>(0, clock::now_ns() - in.time_ns);
+      if (link) link->set_command(output::to_host_command(last_cycle, ++sequence, verdict.reasons), clock::monotonic_ns() - data_age_ns);
       for (const auto& o : last_cycle.obstacles) summary.max_track_id = std::max<int64_t>(summary.max_track_id, o.track_id);
       if (decision_log) {
         decision_log->write({in.time_ns, cycle, verdict.failsafe() ? "failsafe: " + verdict.text : std::string("ok"), in.motion,
@@ -205,14 +211,14 @@ int run_host(int argc, char** argv) {
         spdlog::info("fail-safe cleared");
       }
       was_failsafe = verdict.failsafe();
-      if (link) link->set_command(output::to_host_command(last_cycle, ++sequence, verdict.reasons), now);
+      if (link) link->set_command(output::to_host_command(last_cycle, ++sequence, verdict.reasons), clock::monotonic_ns());
       auto risk = output::to_risk_decision(last_cycle, cycle);
       risk.failsafe = verdict.failsafe();
       risk.failsafe_reason = verdict.text;
       bus.publish(channel::kRisk, risk);
     } else if (verdict.failsafe() && link) {
       // Keep the command fresh so that the link does not flag the pipeline as stalled.
-      link->set_command(output::to_host_command(last_cycle, sequence, verdict.reasons), now);
+      link->set_command(output::to_host_command(last_cycle, sequence, verdict.reasons), clock::monotonic_ns());
     }
 
     if (now >= next_arm_publish && link) {

@@ -164,6 +164,12 @@ RunResult run_scenario(const RunSpec& spec) {
     r.why = std::string("unreadable score.json: ") + e.what();
     return r;
   }
+  try {
+    r.host_summary = nlohmann::json::parse(test::read_file(r.dir + "/host-summary.json"));
+  } catch (const std::exception& e) {
+    r.why = std::string("unreadable host-summary.json: ") + e.what();
+    return r;
+  }
   r.ok = true;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;

@@ -31,6 +31,7 @@ struct RunResult {
   nlohmann::json score;     // tg-eval's JSON
   double wall_s = 0;
   std::string cpu;          // CPU time of each process over the run, as a share of one core
+  nlohmann::json host_summary;  // tg-host's --summary-json (Modbus writes, fail-safe writes, cycles)
 };
 
 RunResult run_scenario(const RunSpec& spec);

@@ -21,6 +21,13 @@ RunResult run(const std::string& file, double duration_s, int port) {
   spec.modbus_port = port;
   RunResult r = run_scenario(spec);
   std::printf("---- %s (%.1f s wall, files in %s; CPU %s)\n%s\n", file.c_str(), r.wall_s, r.dir.c_str(), r.cpu.c_str(), r.table.c_str());
+  if (r.ok) {
+    // A host that falls behind sends the pipeline-stale fail-safe (every actuator retracted): the
+    // clearances of such a run show the fail-safe, not the decision.
+    const auto& m = r.host_summary["modbus"];
+    std::printf("host: %d Modbus writes, %d of them the fail-safe, %d because the pipeline was stale\n", m["writes"].get<int>(),
+                m["failsafe_writes"].get<int>(), m.value("pipeline_stale", 0));
+  }
   return r;
 }
 
