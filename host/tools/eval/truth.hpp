@@ -90,6 +90,8 @@ class TruthModel {
   TruthSample sample(int64_t t_ns, const std::array<int32_t, 4>& retraction_mm, bool arm_known, int direction);
 
   const envelope::EnvelopeConfig& envelope() const { return envelope_config_; }
+  const sim::ConstantSpeedMotion& motion() const { return motion_; }
+  const sim::TunnelWorld& world() const { return world_; }
   // Angular span of the antennas (actuators 1..) about the arch centre, degrees, and the arc length it covers.
   double width_min_deg() const { return width_min_deg_; }
   double width_max_deg() const { return width_max_deg_; }

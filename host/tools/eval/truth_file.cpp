@@ -102,6 +102,30 @@ sim::ConstantSpeedMotion TruthHeader::motion() const {
   return m;
 }
 
+TruthHeader make_header(const TruthModel& model, const std::string& scenario, double rate_hz) {
+  const auto& motion = model.motion();
+  const auto& envelope = model.envelope();
+  TruthHeader h;
+  h.scenario = scenario;
+  h.epoch_ns = motion.epoch_ns;
+  h.time_scale = motion.time_scale;
+  h.curvature_per_m = model.world().alignment().curvature_per_m();
+  h.start_chainage_m = motion.start_chainage_m;
+  h.speed_m_s = motion.speed_m_s;
+  h.direction = motion.direction;
+  h.profile = motion.profile();
+  h.zone_near_m = envelope.zone_near_m;
+  h.zone_far_m = envelope.zone_far_m;
+  h.margin_m = envelope.margin_m;
+  h.arm_front_x_m = envelope.arm_front_x_m;
+  h.arm_rear_x_m = envelope.arm_rear_x_m;
+  h.width_min_deg = model.width_min_deg();
+  h.width_max_deg = model.width_max_deg();
+  h.width_arc_m = model.width_arc_m();
+  h.rate_hz = rate_hz;
+  return h;
+}
+
 json header_json(const TruthHeader& h) {
   json profile = json::array();
   for (const auto& s : h.profile) profile.push_back({{"to_m_s", s.to_m_s}, {"accel_m_s2", s.accel_m_s2}, {"hold_s", s.hold_s}});

@@ -38,6 +38,8 @@ struct TruthRecord {
   bool ended = false;                          // the end line was seen (the writer stopped cleanly)
 };
 
+// The header of a run's truth as the model sees it: motion, curvature, zone, margin, detection width.
+TruthHeader make_header(const TruthModel& model, const std::string& scenario, double rate_hz);
 nlohmann::json header_json(const TruthHeader& h);
 nlohmann::json obstacle_json(const TruthObstacle& o);
 nlohmann::json sample_json(const TruthSample& s);

@@ -84,24 +84,7 @@ int run_truth(int argc, char** argv) {
 
   const sim::TunnelWorld world(scenario.world_config());
   eval::TruthModel model(world, motion, envelope);
-  eval::TruthHeader h;
-  h.scenario = scenario.name;
-  h.epoch_ns = motion.epoch_ns;
-  h.time_scale = motion.time_scale;
-  h.curvature_per_m = world.alignment().curvature_per_m();
-  h.start_chainage_m = motion.start_chainage_m;
-  h.speed_m_s = motion.speed_m_s;
-  h.direction = motion.direction;
-  h.profile = motion.profile();
-  h.zone_near_m = envelope.zone_near_m;
-  h.zone_far_m = envelope.zone_far_m;
-  h.margin_m = envelope.margin_m;
-  h.arm_front_x_m = envelope.arm_front_x_m;
-  h.arm_rear_x_m = envelope.arm_rear_x_m;
-  h.width_min_deg = model.width_min_deg();
-  h.width_max_deg = model.width_max_deg();
-  h.width_arc_m = model.width_arc_m();
-  h.rate_hz = rate_hz;
+  const eval::TruthHeader h = eval::make_header(model, scenario.name, rate_hz);
   out << eval::header_json(h).dump() << "\n" << std::flush;
 
   Bus bus(lcm_url);

@@ -135,23 +135,7 @@ int main(int argc, char** argv) {
   }
 
   eval::TruthRecord truth;
-  auto& h = truth.header;
-  h.scenario = scenario.name;
-  h.epoch_ns = motion.epoch_ns;
-  h.curvature_per_m = world.alignment().curvature_per_m();
-  h.start_chainage_m = motion.start_chainage_m;
-  h.speed_m_s = motion.speed_m_s;
-  h.direction = motion.direction;
-  h.profile = motion.profile();
-  h.zone_near_m = host.pipeline.envelope.zone_near_m;
-  h.zone_far_m = host.pipeline.envelope.zone_far_m;
-  h.margin_m = host.pipeline.envelope.margin_m;
-  h.arm_front_x_m = host.pipeline.envelope.arm_front_x_m;
-  h.arm_rear_x_m = host.pipeline.envelope.arm_rear_x_m;
-  h.width_min_deg = truth_model.width_min_deg();
-  h.width_max_deg = truth_model.width_max_deg();
-  h.width_arc_m = truth_model.width_arc_m();
-  h.rate_hz = 10;
+  truth.header = eval::make_header(truth_model, scenario.name, 10);
   eval::SystemRun run;
 
   const double length_m = scenario.length_m;
