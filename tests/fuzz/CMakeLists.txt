@@ -27,6 +27,8 @@ function(tg_fuzz_target name source)
   else()
     add_executable(${name} ${source} replay_main.cpp)
     add_test(NAME ${name} COMMAND ${name} "${TG_FUZZ_SEED_DIR}/${name_dir}")
+    # No seeds (their real captures are absent): skipped, saying so, not passed.
+    set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
   endif()
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/tests/bin")
   target_link_libraries(${name} PRIVATE ${libs} tg_build_flags)

@@ -28,6 +28,14 @@ int main(int argc, char** argv) {
   }
   static const uint8_t empty = 0;
   LLVMFuzzerTestOneInput(&empty, 0);
+  if (runs == 0) {
+    // The seeds of some targets are made from the real captures (TG_SHARED_DATA): without them there
+    // is nothing to replay but the empty input, which is not a test of the decoder.
+    std::printf("skipped: no seed inputs in");
+    for (int i = 1; i < argc; ++i) std::printf(" %s", argv[i]);
+    std::printf(" (made by fuzz_seeds from the real captures under TG_SHARED_DATA: absent?)\n");
+    return 77;
+  }
   std::printf("replayed %zu inputs\n", runs);
-  return runs > 0 ? 0 : 1;
+  return 0;
 }

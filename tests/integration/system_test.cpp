@@ -180,7 +180,10 @@ TEST(System, LostOrSlowArmLinkGivesTheFailsafeThenRecovers) {
 
 TEST(System, MalformedAndWrongTypeMessagesAreCountedAndDropped) {
   System sys("malformed", 1504);
-  ASSERT_TRUE(test::wait_until([&] { return !sys.journal().empty(); }, 10s)) << sys.logs();
+  // Running (not merely writing its start-up fail-safe): the host has subscribed and heard both heads,
+  // so every garbage message below reaches a subscription. (Its Modbus link writes before it
+  // subscribes; a test that published then lost its messages on a fast machine.)
+  ASSERT_TRUE(sys.wait_journal(running, 10s)) << sys.logs();
   lcm::LCM lcm{std::string(kDefaultLcmUrl)};
   ASSERT_TRUE(lcm.good());
   const std::vector<uint8_t> garbage(777, 0xA5);

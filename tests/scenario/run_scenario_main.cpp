@@ -2,7 +2,12 @@
 // (tests/scenario/run_mixed_1km.sh). Run it inside a network namespace (tests/support/in_netns.sh).
 //
 //   tg-run-scenario --scenario tests/scenario/mixed_1km.yaml --duration-s 370 --out DIR
+// GCC 12 at -O2 reports a potential null dereference inside CLI11's detail::split as inlined into
+// this file (a false positive in a system header's std::string); the rest of the project keeps it.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <CLI/CLI.hpp>
+#pragma GCC diagnostic pop
 
 #include <cstdio>
 

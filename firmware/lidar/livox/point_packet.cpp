@@ -1,5 +1,7 @@
 #include "firmware/lidar/livox/point_packet.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <ctime>
 
@@ -173,15 +175,17 @@ void set_timestamp_utc(PointPacketHeader& h, int64_t utc_ns) {
 
 namespace {
 std::vector<uint8_t> header_bytes(const PointPacketHeader& h, size_t body) {
-  std::vector<uint8_t> out(kPointHeaderBytes + body, 0);
-  uint8_t* o = out.data();
+  // Built in a fixed array (GCC 12 cannot see that a vector's data() is not null here).
+  std::array<uint8_t, kPointHeaderBytes> o{};
   o[0] = h.version;
   o[1] = h.slot;
   o[2] = h.lidar_id;
-  put_u32le(o + 4, h.status_code);
+  put_u32le(o.data() + 4, h.status_code);
   o[8] = static_cast<uint8_t>(h.timestamp_type);
   o[9] = static_cast<uint8_t>(h.data_type);
-  std::copy(h.timestamp, h.timestamp + 8, o + 10);
+  std::copy(h.timestamp, h.timestamp + 8, o.begin() + 10);
+  std::vector<uint8_t> out(o.begin(), o.end());
+  out.resize(kPointHeaderBytes + body, 0);
   return out;
 }
 int32_t mm(float m) { return static_cast<int32_t>(std::lround(m * 1000.0f)); }

@@ -3,7 +3,12 @@
 // scan pattern's coverage and density against the Horizon's figures.
 //
 //   tg-bench-sim [--config-dir deploy/config/full-rig] [--seconds 3] [--skip-s 0] [--camera-frames 5] [--camera-ppm F]
+// GCC 12 at -O2 reports a potential null dereference inside CLI11's detail::split as inlined into
+// this file (a false positive in a system header's std::string); the rest of the project keeps it.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <CLI/CLI.hpp>
+#pragma GCC diagnostic pop
 
 #include <algorithm>
 #include <cmath>
