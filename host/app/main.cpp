@@ -33,6 +33,10 @@
 
 namespace {
 
+// Frames of different heads whose ends are this close are of one instant (the heads are not
+// triggered together: their frames end a few ms apart).
+constexpr int64_t kSameInstantNs = 50 * tg::clock::kNsPerMs;
+
 using namespace tg;
 
 struct Summary {
@@ -133,10 +137,31 @@ int run_host(int argc, char** argv) {
     }
     verdict = monitor.evaluate(now);
 
-    for (auto& f : ready) {
-      const std::string id = f.head_id;
-      latest[id] = std::move(f);
-      const auto& trigger = latest[id];
+    // One cycle per instant: frames of different heads ready together (a host that has fallen behind
+    // finds every head's frame of an instant queued) are processed in one cycle, as one scan, instead
+    // of one full cycle per head frame. A host that keeps up sees them one at a time, as before.
+    std::stable_sort(ready.begin(), ready.end(), [](const ingest::AssembledFrame& a, const ingest::AssembledFrame& b) {
+      return a.start_ns + a.duration_ns < b.start_ns + b.duration_ns;
+    });
+    for (size_t first = 0; first < ready.size() && !process::stop_requested();) {
+      const int64_t first_end_ns = ready[first].start_ns + ready[first].duration_ns;
+      size_t last = first + 1;
+      auto distinct_head = [&](size_t k) {
+        for (size_t g = first; g < k; ++g)
+          if (ready[g].head_id == ready[k].head_id) return false;
+        return true;
+      };
+      while (last < ready.size() && ready[last].start_ns + ready[last].duration_ns - first_end_ns <= kSameInstantNs &&
+             distinct_head(last)) {
+        ++last;
+      }
+      std::string id;
+      for (size_t g = first; g < last; ++g) {
+        id = ready[g].head_id;
+        latest[id] = std::move(ready[g]);
+      }
+      first = last;
+      const auto& trigger = latest[id];  // the group's newest frame
       pipeline::CycleInput in;
       in.time_ns = trigger.start_ns + trigger.duration_ns;
       for (const auto& [hid, frame] : latest) {

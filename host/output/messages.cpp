@@ -47,7 +47,9 @@ tg::obstacle to_message(const features::Obstacle& o, double margin_m) {
 
 tg::obstacle_list to_obstacle_list(const pipeline::CycleOutput& c, int64_t cycle_number) {
   tg::obstacle_list l{};
-  l.timestamp_ns = c.time_ns;
+  // The positions are in the vehicle frame of the map's time: a list stamped with the cycle's time
+  // when the cycle's scan was refused put every report one cycle's travel off (0.28 m at 10 km/h).
+  l.timestamp_ns = c.map_time_ns != 0 ? c.map_time_ns : c.time_ns;
   l.cycle = cycle_number;
   l.direction = static_cast<int8_t>(c.direction);
   l.map_points = c.map_points;

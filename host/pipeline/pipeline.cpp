@@ -70,6 +70,7 @@ CycleOutput Pipeline::process(const CycleInput& in) {
     window_.insert(attributes);
   }
   window_.dense_map(ego_.world_from_vehicle(), ego_.time_ns(), dense_);
+  out.map_time_ns = ego_.time_ns();
   out.map_frames = window_.frames();
 
   out.map_points = static_cast<int>(dense_.size());

@@ -45,6 +45,9 @@ struct CycleInput {
 
 struct CycleOutput {
   int64_t time_ns = 0;
+  // PTP time of the vehicle frame the obstacles' positions are in: the last accepted scan's, earlier
+  // than time_ns when this cycle's scan was refused (out of order, registration distrusted).
+  int64_t map_time_ns = 0;
   int direction = 0;
   int map_points = 0;
   int map_frames = 0;

@@ -48,14 +48,15 @@ std::string pass(const RunResult& r, const std::string& requirement_start) {
   return row ? (*row)["pass"].get<std::string>() : "missing row";
 }
 
-// Skips when a tool is missing; fails when the run did not complete; checks that the host processed
-// most frames (two heads at 10 Hz: it kept 72 % near two catenary frames on a loaded machine), so
-// that a host that cannot keep up at all does not pass as merely slow.
+// Skips when a tool is missing; fails when the run did not complete; checks that the host ran a
+// cycle for most instants (10 Hz; a host that keeps up runs one per head frame, one that has fallen
+// behind one per instant with every head's frame), so that a host that cannot keep up at all does
+// not pass as merely slow.
 #define REQUIRE_RUN(r, duration_s)                                                                      \
   do {                                                                                                  \
     if (!(r).ok && (r).why.find("not installed") != std::string::npos) GTEST_SKIP() << (r).why;        \
     ASSERT_TRUE((r).ok) << (r).why;                                                                     \
-    EXPECT_GT((r).score["cycles"].get<double>(), 0.6 * 20 * (duration_s - 1.5)) << "host cycles missing"; \
+    EXPECT_GT((r).score["cycles"].get<double>(), 0.6 * 10 * (duration_s - 1.5)) << "host cycles missing"; \
   } while (0)
 
 // An obstacle warned while its intruding part was at least `metres` ahead.
