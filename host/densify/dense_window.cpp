@@ -31,16 +31,16 @@ void DenseWindow::clear() {
 
 size_t DenseWindow::points() const {
   size_t n = evidence_points_;
-  for (size_t k = 0; k < count_; ++k) n += slots_[(newest_ + slots_.size() - k) % slots_.size()].xyz_m.size();
+  for (size_t k = 0; k < count_; ++k) n += slot_at(k).xyz_m.size();
   return n;
 }
 
 std::pair<size_t, size_t> DenseWindow::leaving_range() const {
   if (!config_.approach_evidence || count_ < slots_.size()) return {0, 0};
-  const Slot& oldest = slots_[(newest_ + 1) % slots_.size()];
+  const Slot& oldest = slot_at(count_ - 1);
   if (oldest.time_ns == evidence_kept_ns_) return {0, 0};
   size_t first = 0;
-  for (size_t k = 0; k + 1 < count_; ++k) first += slots_[(newest_ + slots_.size() - k) % slots_.size()].xyz_m.size();
+  for (size_t k = 0; k + 1 < count_; ++k) first += slot_at(k).xyz_m.size();
   return {first, first + oldest.xyz_m.size()};
 }
 
@@ -48,7 +48,7 @@ void DenseWindow::keep_evidence(std::span<const DensePoint> map, std::span<const
                                 const Eigen::Isometry3d& world_from_vehicle) {
   const auto [first, last] = leaving_range();
   if (first == last) return;
-  const Slot& oldest = slots_[(newest_ + 1) % slots_.size()];
+  const Slot& oldest = slot_at(count_ - 1);
   evidence_kept_ns_ = oldest.time_ns;
   Slot batch;
   batch.time_ns = oldest.time_ns;
@@ -121,23 +121,16 @@ void DenseWindow::dense_map(const Eigen::Isometry3d& world_from_vehicle, int64_t
   out.clear();
   out.reserve(points());
   const Eigen::Isometry3d now_from_world = world_from_vehicle.inverse();
-  for (size_t k = 0; k < count_; ++k) {
-    const Slot& slot = slots_[(newest_ + slots_.size() - k) % slots_.size()];
+  auto emit = [&](const Slot& slot, uint8_t frame_slot) {
     // Composed in double, applied in float: the relative transform is small and local.
     const Eigen::Isometry3f now_from_frame = (now_from_world * slot.world_from_vehicle).cast<float>();
     const auto age = static_cast<int32_t>(std::clamp<int64_t>(time_ns - slot.time_ns, INT32_MIN, INT32_MAX));
     for (size_t i = 0; i < slot.xyz_m.size(); ++i) {
-      out.push_back({now_from_frame * slot.xyz_m[i], age, slot.reflectivity[i], slot.tag[i], slot.head_end[i],
-                     static_cast<uint8_t>(k)});
+      out.push_back({now_from_frame * slot.xyz_m[i], age, slot.reflectivity[i], slot.tag[i], slot.head_end[i], frame_slot});
     }
-  }
-  for (const Slot& batch : evidence_) {
-    const Eigen::Isometry3f now_from_batch = (now_from_world * batch.world_from_vehicle).cast<float>();
-    const auto age = static_cast<int32_t>(std::clamp<int64_t>(time_ns - batch.time_ns, INT32_MIN, INT32_MAX));
-    for (size_t i = 0; i < batch.xyz_m.size(); ++i) {
-      out.push_back({now_from_batch * batch.xyz_m[i], age, batch.reflectivity[i], batch.tag[i], batch.head_end[i], kEvidenceSlot});
-    }
-  }
+  };
+  for (size_t k = 0; k < count_; ++k) emit(slot_at(k), static_cast<uint8_t>(k));
+  for (const Slot& batch : evidence_) emit(batch, kEvidenceSlot);
 }
 
 }  // namespace tg::densify

@@ -94,6 +94,8 @@ class DenseWindow {
     std::vector<int8_t> head_end;
   };
   void prune_evidence(int64_t now_ns);
+  // k-th held frame, 0 = newest, count_ - 1 = oldest.
+  const Slot& slot_at(size_t k) const { return slots_[(newest_ + slots_.size() - k) % slots_.size()]; }
 
   WindowConfig config_;
   std::deque<Slot> evidence_;    // oldest first; each in the vehicle frame of its world_from_vehicle

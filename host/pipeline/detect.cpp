@@ -5,12 +5,16 @@
 
 namespace tg::pipeline {
 
+double watch_distance_m(const envelope::EnvelopeConfig& envelope, const DetectionConfig& config) {
+  return std::max({envelope.monitor_band_m, envelope.margin_m, config.filter.lining_window_m});
+}
+
 Detection detect_obstacles(std::span<const densify::DensePoint> map, const envelope::SweptEnvelope& env,
                            const envelope::PathPrediction& path, double chainage_m, const DetectionConfig& cfg,
                            DetectionWorkspace& ws) {
   Detection d;
   const double band_m = env.config().monitor_band_m;
-  const double watch_m = std::max({band_m, env.margin_m(), cfg.filter.lining_window_m});
+  const double watch_m = watch_distance_m(env.config(), cfg);
 
   // 1. Envelope: the points of the zone ahead near the swept envelope, with their clearances.
   ws.zone.clear();

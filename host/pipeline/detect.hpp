@@ -41,6 +41,10 @@ struct DetectionWorkspace {
   std::vector<float> scales;
 };
 
+// How far from the working-position envelope a point is looked at: the monitoring band, the margin
+// or the lining model's window, whichever is widest.
+double watch_distance_m(const envelope::EnvelopeConfig& envelope, const DetectionConfig& config);
+
 Detection detect_obstacles(std::span<const densify::DensePoint> map, const envelope::SweptEnvelope& envelope,
                            const envelope::PathPrediction& path, double chainage_m, const DetectionConfig& config,
                            DetectionWorkspace& workspace);

@@ -93,8 +93,7 @@ CycleOutput Pipeline::process(const CycleInput& in) {
     if (first < last) {
       evidence_zone_.clear();
       evidence_corridor_.clear();
-      const double watch_m = std::max({config_.envelope.monitor_band_m, config_.envelope.margin_m,
-                                       config_.detection.filter.lining_window_m});
+      const double watch_m = watch_distance_m(config_.envelope, config_.detection);
       const std::span<const densify::DensePoint> leaving(dense_.data() + first, last - first);
       evidence_envelope_->sweep(leaving, {out.direction, out.curvature_per_m}, watch_m, 0.0, evidence_zone_, &evidence_corridor_);
       evidence_indices_.clear();

@@ -152,11 +152,7 @@ TEST(Scorer, DetectionsWarningsErrorsAndFalseAlarmsOfAScriptedRun) {
   const auto env = demo_envelope();
   TruthModel model(world, m, env);
   TruthRecord r;
-  r.header.epoch_ns = 0;
-  r.header.speed_m_s = 2.0;
-  r.header.zone_near_m = env.zone_near_m;
-  r.header.zone_far_m = env.zone_far_m;
-  r.header.width_arc_m = model.width_arc_m();
+  r.header = make_header(model, "scripted", 20);
   SystemRun run;
   for (int64_t t = 0; t <= 16'000'000'000; t += 100'000'000) {
     r.samples.push_back(model.sample(t, {0, 0, 0, 0}, true, 1));
@@ -229,10 +225,7 @@ TEST(Scorer, ClearanceOfAnObstacleReportedInPartsIsTheLeastOfItsParts) {
   const auto env = demo_envelope();
   TruthModel model(world, m, env);
   TruthRecord r;
-  r.header.epoch_ns = 0;
-  r.header.speed_m_s = 2.0;
-  r.header.zone_near_m = env.zone_near_m;
-  r.header.zone_far_m = env.zone_far_m;
+  r.header = make_header(model, "scripted", 20);
   SystemRun run;
   for (int64_t t = 0; t <= 12'000'000'000; t += 100'000'000) {
     r.samples.push_back(model.sample(t, {0, 0, 0, 0}, true, 1));
