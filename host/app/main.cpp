@@ -40,7 +40,8 @@ constexpr int64_t kSameInstantNs = 50 * tg::clock::kNsPerMs;
 using namespace tg;
 
 struct Summary {
-  int64_t cycles = 0;
+  int64_t cycles = 0;                    // cycles that decided (risk detection, command)
+  int64_t cycles_caught_up = 0;          // older instants of a backlog: registered and densified only
   int64_t cycles_with_obstacles = 0;
   int64_t obstacles_reported = 0;
   int64_t warnings = 0;                  // cycles with risk >= WARNING
@@ -120,6 +121,12 @@ int run_host(int argc, char** argv) {
   spdlog::info("host: {} head(s), Modbus {}", head_ids.size(),
                cfg.modbus_enabled ? cfg.modbus.host + ":" + std::to_string(cfg.modbus.port) : std::string("disabled"));
 
+  auto count_ego_status = [&](ego::Status status) {
+    if (++summary.ego_status[std::string(ego::to_string(status))] == 1 && status != ego::Status::kOk &&
+        status != ego::Status::kInitialised) {
+      spdlog::warn("ego-motion: {} (first time)", ego::to_string(status));
+    }
+  };
   while (!process::stop_requested()) {
     if (bus.handle(10) < 0 && !process::stop_requested()) {
       spdlog::error("LCM receive failed; retrying");
@@ -164,6 +171,8 @@ int run_host(int argc, char** argv) {
       const auto& trigger = latest[id];  // the group's newest frame
       pipeline::CycleInput in;
       in.time_ns = trigger.start_ns + trigger.duration_ns;
+      // A backlog's older instants are registered and densified only; the newest is decided on.
+      in.detect = first >= ready.size();
       for (const auto& [hid, frame] : latest) {
         const int64_t age = in.time_ns - (frame.start_ns + frame.duration_ns);
         if (age >= 0 && age <= cfg.frame_pairing_ms * clock::kNsPerMs) in.frames.push_back(&frame);
@@ -171,6 +180,14 @@ int run_host(int argc, char** argv) {
       in.motion = odometry.at(in.time_ns);
       in.retraction_mm = retraction;
       const int64_t process_start_ns = clock::monotonic_ns();
+      if (!in.detect) {
+        const auto caught_up = pipe.process(in);
+        ++summary.cycles_caught_up;
+        bus.publish(channel::kEgoMotion, ego::to_message(caught_up.ego, ++cycle, static_cast<int>(pipe.dense_map().size()), caught_up.map_frames,
+                                                         static_cast<double>(clock::monotonic_ns() - process_start_ns) * 1e-6));
+        count_ego_status(caught_up.ego.status);
+        continue;
+      }
       last_cycle = pipe.process(in);
       const double process_ms = static_cast<double>(clock::monotonic_ns() - process_start_ns) * 1e-6;
       // Input the pipeline could not trust: no guess, the fail-safe (held for a head timeout).
@@ -196,10 +213,7 @@ int run_host(int argc, char** argv) {
                       "{} iterations", static_cast<int>(e.inlier_fraction * e.keypoints), e.keypoints, e.score_m, e.correction_m,
                       e.iterations);
       }
-      if (++summary.ego_status[std::string(ego::to_string(last_cycle.ego.status))] == 1 &&
-          last_cycle.ego.status != ego::Status::kOk && last_cycle.ego.status != ego::Status::kInitialised) {
-        spdlog::warn("ego-motion: {} (first time)", ego::to_string(last_cycle.ego.status));
-      }
+      count_ego_status(last_cycle.ego.status);
       auto risk = output::to_risk_decision(last_cycle, cycle);
       risk.failsafe = verdict.failsafe();
       risk.failsafe_reason = verdict.text;
@@ -293,8 +307,10 @@ int run_host(int argc, char** argv) {
   spdlog::info("summary: frames {} complete, {} incomplete ({} chunks missing, {} duplicate, {} late, {} malformed)",
                a.frames_complete, a.frames_incomplete, a.chunks_missing, a.chunks_duplicate, a.chunks_late,
                a.chunks_malformed);
-  spdlog::info("summary: {} cycles, {} with obstacles, {} obstacle reports, {} cycles at warning or above",
-               summary.cycles, summary.cycles_with_obstacles, summary.obstacles_reported, summary.warnings);
+  spdlog::info("summary: {} cycles ({} more instants of a backlog registered only), {} with obstacles, {} obstacle "
+               "reports, {} cycles at warning or above",
+               summary.cycles, summary.cycles_caught_up, summary.cycles_with_obstacles, summary.obstacles_reported,
+               summary.warnings);
   spdlog::info("summary: max retraction arm {} / antennas {} {} {} mm", summary.max_retraction_mm[0],
                summary.max_retraction_mm[1], summary.max_retraction_mm[2], summary.max_retraction_mm[3]);
   spdlog::info("summary: Modbus {} writes ({} fail-safe), {} reads, {} errors, {} connects; {} fail-safe episodes",
@@ -311,6 +327,7 @@ int run_host(int argc, char** argv) {
     j["chunks_malformed"] = a.chunks_malformed;
     j["head_restarts"] = a.head_restarts;
     j["cycles"] = summary.cycles;
+    j["cycles_caught_up"] = summary.cycles_caught_up;
     j["cycles_with_obstacles"] = summary.cycles_with_obstacles;
     j["obstacle_reports"] = summary.obstacles_reported;
     j["warning_cycles"] = summary.warnings;

@@ -42,6 +42,7 @@ std::string_view to_string(Status s) {
     case Status::kEmptyFrame: return "empty frame: rejected";
     case Status::kOutOfOrder: return "frame out of time order: rejected";
     case Status::kJoined: return "joined the last scan (same instant, another head)";
+    case Status::kMapRestarted: return "registration failed repeatedly: local map restarted at the prior";
   }
   return "unknown";
 }
@@ -78,6 +79,7 @@ void EgoMotion::reset() {
   initialised_ = false;
   velocity_.setZero();
   odometry_valid_ = false;
+  failures_in_a_row_ = 0;
 }
 
 EgoMotionResult EgoMotion::update(Scan scan, const decision::Motion& odometry) {
@@ -159,7 +161,8 @@ EgoMotionResult EgoMotion::update(Scan scan, const decision::Motion& odometry) {
   out.correction_m = (out.registration.T_target_source.translation() - prior.pose.translation()).norm();
 
   // 4. Accept or fall back to the prior; a distrusted scan never enters the map.
-  const bool ok = trusted(out.registration, out.correction_m);
+  const bool ok = trusted(out.registration, prior.pose, out.correction_m);
+  failures_in_a_row_ = ok ? 0 : failures_in_a_row_ + 1;
   const Eigen::Isometry3d pose = ok ? out.registration.T_target_source : prior.pose;
   update_velocity(scan.time_ns, pose);
   pose_ = pose;
@@ -170,11 +173,18 @@ EgoMotionResult EgoMotion::update(Scan scan, const decision::Motion& odometry) {
   out.velocity = velocity_;
   out.status = !ok ? Status::kRegistrationFailed : prior.odometry_used ? Status::kOk : Status::kOdometryGap;
 
-  // 5. Update the local map when the train has moved on.
+  // 5. Update the local map when the train has moved on; start it again when it no longer matches
+  // what the heads see (the pose continues from the prior, so the dense window stays consistent).
   last_was_keyframe_ = false;
   if (ok && needs_keyframe(pose_)) {
     add_keyframe(out.deskewed_m, pose_);
     out.keyframe = true;
+  } else if (failures_in_a_row_ >= config_.restart_after_failures) {
+    map_.clear();
+    add_keyframe(out.deskewed_m, pose_);
+    failures_in_a_row_ = 0;
+    out.keyframe = true;
+    out.status = Status::kMapRestarted;
   }
   return out;
 }
@@ -207,11 +217,12 @@ EgoMotion::Prior EgoMotion::predict(int64_t time_ns, const decision::Motion& odo
   return p;
 }
 
-bool EgoMotion::trusted(const RegistrationResult& r, double correction_m) const {
+bool EgoMotion::trusted(const RegistrationResult& r, const Eigen::Isometry3d& prior, double correction_m) const {
   if (r.points == 0 || r.inliers < config_.min_inlier_fraction * r.points) return false;
   if (!(r.rms_point_to_plane_m <= config_.max_rms_m)) return false;
   if (!r.T_target_source.matrix().allFinite()) return false;
-  return correction_m <= config_.max_correction_m;
+  const double turn_deg = Eigen::AngleAxisd(prior.linear().transpose() * r.T_target_source.linear()).angle() * 180.0 / M_PI;
+  return correction_m <= config_.max_correction_m && turn_deg <= config_.max_rotation_correction_deg;
 }
 
 void EgoMotion::update_velocity(int64_t time_ns, const Eigen::Isometry3d& pose) {

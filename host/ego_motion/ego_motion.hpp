@@ -29,6 +29,8 @@ enum class Status : uint8_t {
   kEmptyFrame = 4,          // no usable point: rejected, state unchanged
   kOutOfOrder = 5,          // older than the last scan: rejected, state unchanged
   kJoined = 6,              // another head's frame of the last scan's instant: takes that scan's pose
+  kMapRestarted = 7,        // registration failed restart_after_failures times in a row: the map starts
+                            // again from this scan at the prior pose
 };
 std::string_view to_string(Status s);
 // The scan changed the pose estimate (it was not rejected).
@@ -46,6 +48,13 @@ struct EgoMotionConfig {
   double min_inlier_fraction = 0.3;   // below: registration failed
   double max_rms_m = 0.15;            // score above this: registration failed
   double max_correction_m = 0.5;      // registration moved the prior more than this: failed
+  // ... or turned it more than this. why: a train on rails does not pitch or yaw half a degree in one
+  // scan; a registration that does explains a mismatch of the map (along-track, or another head's
+  // view) by tilting, and a tilt of 0.5 deg puts the lining 20 m ahead 17 cm into the envelope.
+  double max_rotation_correction_deg = 0.2;
+  // After this many distrusted registrations in a row the local map is the problem, not the scan (it
+  // was started by one head alone, or during an odometry gap): it starts again from the current scan.
+  int restart_after_failures = 5;
   double max_scan_gap_s = 1.0;        // beyond: the constant-velocity model is not trusted
   // The train runs on rails: in the vehicle frame it does not move sideways or up, and it turns only
   // as slowly as the alignment curves. So the prior takes no lateral/vertical velocity, and the
@@ -126,7 +135,7 @@ class EgoMotion {
     bool odometry_used;
   };
   Prior predict(int64_t time_ns, const decision::Motion& odometry) const;
-  bool trusted(const RegistrationResult& r, double correction_m) const;
+  bool trusted(const RegistrationResult& r, const Eigen::Isometry3d& prior, double correction_m) const;
   bool needs_keyframe(const Eigen::Isometry3d& pose) const;
   void update_velocity(int64_t time_ns, const Eigen::Isometry3d& pose);
   void add_keyframe(const std::vector<Eigen::Vector3d>& deskewed, const Eigen::Isometry3d& pose);
@@ -141,6 +150,7 @@ class EgoMotion {
   std::deque<std::pair<int64_t, Eigen::Isometry3d>> history_;  // recent accepted poses, for velocity_
   bool odometry_valid_ = false;
   bool last_was_keyframe_ = false;  // the last registered scan entered the map: joining frames do too
+  int failures_in_a_row_ = 0;       // distrusted registrations since the last trusted one
   double chainage_m_ = 0;
 };
 

@@ -24,6 +24,9 @@ EgoMotionConfig parse_ego_motion_config(config::Node& n) {
   c.min_inlier_fraction = n.number("min_inlier_fraction", {0.0, 1.0}, c.min_inlier_fraction);
   c.max_rms_m = n.number("max_rms_m", {0.001, 10.0, "m"}, c.max_rms_m);
   c.max_correction_m = n.number("max_correction_m", {0.001, 100.0, "m"}, c.max_correction_m);
+  c.max_rotation_correction_deg =
+      n.number("max_rotation_correction_deg", {0.01, 45.0, "deg"}, c.max_rotation_correction_deg);
+  c.restart_after_failures = static_cast<int>(n.integer("restart_after_failures", {1, 1000}, c.restart_after_failures));
   c.max_scan_gap_s = n.number("max_scan_gap_s", {0.05, 60.0, "s"}, c.max_scan_gap_s);
   c.deskew = n.boolean("deskew", c.deskew);
   c.rails_prior = n.boolean("rails_prior", c.rails_prior);

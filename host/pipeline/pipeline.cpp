@@ -69,9 +69,10 @@ CycleOutput Pipeline::process(const CycleInput& in) {
     attributes.xyz_m = std::move(motion.deskewed_m);
     window_.insert(attributes);
   }
-  window_.dense_map(ego_.world_from_vehicle(), ego_.time_ns(), dense_);
   out.map_time_ns = ego_.time_ns();
   out.map_frames = window_.frames();
+  if (!in.detect && !evidence_envelope_) return out;  // catching up: the dense map is built for the newest
+  window_.dense_map(ego_.world_from_vehicle(), ego_.time_ns(), dense_);
 
   out.map_points = static_cast<int>(dense_.size());
 
@@ -102,6 +103,7 @@ CycleOutput Pipeline::process(const CycleInput& in) {
       window_.keep_evidence(dense_, evidence_indices_, ego_.world_from_vehicle());
     }
   }
+  if (!in.detect) return out;
   // 5-8. Envelope swept along the path ahead (both ends at standstill) -> spatial filter -> clustering
   // -> features.
   Detection detection = detect_obstacles(dense_, envelope_, {out.direction, out.curvature_per_m}, map_chainage_m,

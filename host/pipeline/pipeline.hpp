@@ -41,6 +41,10 @@ struct CycleInput {
   // along it. Neither CAN odometry nor the registration gives a trustworthy one today, so it is an
   // input: the line's alignment (the simulator's, or a survey by chainage); NaN: the configured value.
   double track_curvature_per_m = std::numeric_limits<double>::quiet_NaN();
+  // false: an instant of a backlog that a newer one follows (a host that has fallen behind). It is
+  // registered and enters the dense window (no evidence is lost), but risk detection and the decision
+  // run on the newest instant only: a command made from an older one would be stale before it is sent.
+  bool detect = true;
 };
 
 struct CycleOutput {

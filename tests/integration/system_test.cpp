@@ -66,7 +66,8 @@ struct System {
         timeout);
   }
   std::string logs() const {
-    return "--- host stderr:\n" + host->err() + "\n--- arm stderr:\n" + arm->err() + "\n--- F1 stderr:\n" + f1->err();
+    return "--- host stderr:\n" + host->err() + "\n--- arm stderr:\n" + arm->err() + "\n--- F1 stderr:\n" + f1->err() +
+           "\n--- F2 stderr:\n" + f2->err();
   }
 };
 
@@ -99,18 +100,30 @@ TEST(System, ScriptedObstacleGivesTheExpectedCommandAndAKilledHeadTheFailsafe) {
   EXPECT_EQ(urgent["urgent_actuator"][0].get<int>(), 2);
   EXPECT_NEAR(urgent["urgent_clearance_mm"][0].get<int>(), -40, 25);
 
-  // The arm controller follows: read its registers as a second Modbus client.
+  // The arm controller follows: read its registers as a second Modbus client. (A loaded machine may
+  // catch the host in a moment's pipeline-stale fail-safe, target 1000 mm: the command returns after it.)
   modbus_t* ctx = modbus_new_tcp("127.0.0.1", 1502);
   ASSERT_NE(ctx, nullptr);
   ASSERT_EQ(modbus_connect(ctx), 0);
-  uint16_t arm_words[modbus_map::kArmBlockWords];
-  ASSERT_EQ(modbus_read_registers(ctx, modbus_map::kArmBlock, modbus_map::kArmBlockWords, arm_words),
-            modbus_map::kArmBlockWords);
+  int target_antenna2 = -1;
+  EXPECT_TRUE(test::wait_until(
+      [&] {
+        uint16_t arm_words[modbus_map::kArmBlockWords];
+        if (modbus_read_registers(ctx, modbus_map::kArmBlock, modbus_map::kArmBlockWords, arm_words) !=
+            modbus_map::kArmBlockWords) {
+          return false;
+        }
+        target_antenna2 = static_cast<int16_t>(arm_words[modbus_map::kArmTarget - modbus_map::kArmBlock + 2]);
+        return target_antenna2 == max_antenna2;
+      },
+      2s))
+      << "the arm controller's target for antenna 2 is " << target_antenna2 << " mm, the host commanded " << max_antenna2;
   modbus_close(ctx);
   modbus_free(ctx);
-  EXPECT_EQ(static_cast<int16_t>(arm_words[modbus_map::kArmTarget - modbus_map::kArmBlock + 2]), max_antenna2);
 
-  // Kill a head outright: within about 300 ms (+ one Modbus cycle) the arm must get the fail-safe.
+  // Kill a head outright: within about 300 ms (+ one Modbus cycle) the arm must get the fail-safe
+  // saying the head is silent (a pipeline-stale moment of a loaded machine may come first; it is a
+  // fail-safe too, but not the one this checks).
   const size_t before = sys.journal().size();
   const int64_t killed_ns = clock::monotonic_ns();
   sys.f2->signal(SIGKILL);
@@ -118,14 +131,15 @@ TEST(System, ScriptedObstacleGivesTheExpectedCommandAndAKilledHeadTheFailsafe) {
   ASSERT_TRUE(sys.wait_journal(
       [&](const json& j) {
         if (running(j) || j["monotonic_ns"].get<int64_t>() <= killed_ns) return false;
+        if ((j["failsafe_reasons"].get<int>() & modbus_map::kReasonHeadSilent) == 0) return false;
         failsafe = j;
         return true;
       },
       5s, before))
       << sys.logs();
   const double delay_ms = static_cast<double>(failsafe["monotonic_ns"].get<int64_t>() - killed_ns) / 1e6;
-  std::printf("fail-safe reached the arm controller %.0f ms after head F2 was killed (target: 300 ms)\n", delay_ms);
-  EXPECT_NE(failsafe["failsafe_reasons"].get<int>() & modbus_map::kReasonHeadSilent, 0) << failsafe.dump();
+  std::printf("fail-safe (head silent) reached the arm controller %.0f ms after head F2 was killed (target: 300 ms)\n",
+              delay_ms);
   for (int a = 0; a < 4; ++a) EXPECT_EQ(failsafe["retraction_mm"][a].get<int>(), modbus_map::kMaxRetractionMm);
   // Generous bound: a loaded 2-core machine must not fail this; the printed figure is what counts.
   EXPECT_LT(delay_ms, 2000.0);

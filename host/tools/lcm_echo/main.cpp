@@ -3,6 +3,7 @@
 // summarised by their length.
 #include <tg/arm_state.hpp>
 #include <tg/device_status.hpp>
+#include <tg/ego_motion.hpp>
 #include <tg/heartbeat.hpp>
 #include <tg/obstacle_list.hpp>
 #include <tg/odometry.hpp>
@@ -66,6 +67,17 @@ json to_json(const tg::arm_state& a) {
           {"acknowledged_sequence", a.acknowledged_sequence}};
 }
 
+json to_json(const tg::ego_motion& e) {
+  return {{"timestamp_ns", e.timestamp_ns}, {"cycle", e.cycle}, {"status", e.status},
+          {"world_from_vehicle", std::vector<double>(e.world_from_vehicle, e.world_from_vehicle + 12)},
+          {"score_m", e.score_m}, {"inlier_fraction", e.inlier_fraction}, {"points", e.points},
+          {"points_not_finite", e.points_not_finite}, {"keypoints", e.keypoints}, {"iterations", e.iterations},
+          {"converged", e.converged}, {"odometry_used", e.odometry_used}, {"keyframe", e.keyframe},
+          {"degenerate_axes", e.degenerate_axes}, {"degenerate_count", e.degenerate_count},
+          {"min_eigen_ratio", e.min_eigen_ratio}, {"correction_m", e.correction_m}, {"speed_m_s", e.speed_m_s},
+          {"map_points", e.map_points}, {"map_frames", e.map_frames}, {"time_ms", e.time_ms}};
+}
+
 json to_json(const tg::heartbeat& h) {
   return {{"timestamp_ns", h.timestamp_ns}, {"process", h.process}, {"instance", h.instance}, {"pid", h.pid},
           {"sequence", h.sequence}, {"state", h.state}, {"detail", h.detail},
@@ -86,7 +98,7 @@ int run_echo(int argc, char** argv) {
   double seconds = 0;
   app.add_option("--lcm-url", url, "LCM URL");
   app.add_option("--channel", channels,
-                 "channels (regular expressions) to print: TG_OBSTACLES, TG_RISK, TG_ODOM, TG_ARM_STATE, "
+                 "channels (regular expressions) to print: TG_OBSTACLES, TG_RISK, TG_EGO_MOTION, TG_ODOM, TG_ARM_STATE, "
                  "TG_HEARTBEAT_.*, TG_DEVICE_.*");
   app.add_option("--count", count, "exit after this many messages (0: no limit)");
   app.add_option("--seconds", seconds, "exit after this many seconds (0: no limit)");
@@ -122,6 +134,7 @@ int run_echo(int argc, char** argv) {
   };
   add.operator()<tg::obstacle_list>(channel::kObstacles, std::string(channel::kObstacles));
   add.operator()<tg::risk_decision>(channel::kRisk, std::string(channel::kRisk));
+  add.operator()<tg::ego_motion>(channel::kEgoMotion, std::string(channel::kEgoMotion));
   add.operator()<tg::odometry>(channel::kOdometry, std::string(channel::kOdometry));
   add.operator()<tg::arm_state>(channel::kArmState, std::string(channel::kArmState));
   add.operator()<tg::heartbeat>(channel::kHeartbeatPattern, channel::heartbeat("HOST"));

@@ -131,22 +131,43 @@ TEST(EgoMotion, OdometryGapFallsBackToConstantVelocityAndSaysSo) {
   EXPECT_NEAR(along_error_m(r, s), 0.0, 0.02);
 }
 
-TEST(EgoMotion, UntrustedRegistrationUsesThePriorAndLeavesTheMapAlone) {
+TEST(EgoMotion, UntrustedRegistrationUsesThePriorAndLeavesTheMapAloneUntilItFailsRepeatedly) {
   test::SimTunnel sim({});
   EgoMotionConfig c;
   c.max_rms_m = 1e-6;  // nothing passes: every registration is distrusted
+  c.restart_after_failures = 4;
   EgoMotion ego(c);
   auto s0 = sim.scan(0);
   EXPECT_EQ(ego.update(std::move(s0.scan), s0.odometry).status, Status::kInitialised);
   const size_t keyframes = ego.local_map().keyframes();
-  for (int k = 1; k < 8; ++k) {
+  for (int k = 1; k < 9; ++k) {
     auto s = sim.scan(k);
     const auto r = ego.update(std::move(s.scan), s.odometry);
-    EXPECT_EQ(r.status, Status::kRegistrationFailed);
     EXPECT_TRUE(r.world_from_vehicle.isApprox(r.prior));
-    EXPECT_FALSE(r.keyframe);
+    // Every 4th failure in a row: the map no longer fits what the heads see and starts again here.
+    if (k % 4 == 0) {
+      EXPECT_EQ(r.status, Status::kMapRestarted) << k;
+      EXPECT_TRUE(r.keyframe);
+      EXPECT_EQ(ego.local_map().keyframes(), 1u);
+    } else {
+      EXPECT_EQ(r.status, Status::kRegistrationFailed) << k;
+      EXPECT_FALSE(r.keyframe);
+      EXPECT_EQ(ego.local_map().keyframes(), keyframes);
+    }
   }
-  EXPECT_EQ(ego.local_map().keyframes(), keyframes);
+}
+
+TEST(EgoMotion, ARegistrationThatTurnsThePriorMoreThanARailVehicleCanIsDistrusted) {
+  test::SimTunnel sim({});
+  EgoMotionConfig c;
+  c.max_rotation_correction_deg = 1e-4;  // any real registration turns the prior a little more
+  EgoMotion ego(c);
+  auto s0 = sim.scan(0);
+  ego.update(std::move(s0.scan), s0.odometry);
+  auto s1 = sim.scan(1);
+  const auto r = ego.update(std::move(s1.scan), s1.odometry);
+  EXPECT_EQ(r.status, Status::kRegistrationFailed);
+  EXPECT_TRUE(r.world_from_vehicle.isApprox(r.prior));
 }
 
 TEST(EgoMotion, LocalMapMemoryIsBoundedByItsKeyframes) {
@@ -274,6 +295,64 @@ TEST(PipelineDenseMap, TwoHeadsOfOneInstantShareOnePoseAndOneKeyframe) {
   EXPECT_NEAR(e.x(), 0.0, 0.01);
   EXPECT_EQ(out.map_frames, 10);  // instants, each with both heads
   EXPECT_GT(pipe.dense_map().size(), 10u * 2u * 20'000u);
+}
+
+}  // namespace
+}  // namespace tg::pipeline
+
+namespace tg::pipeline {
+namespace {
+
+// What a loaded CI machine did to the live system: head F1 (which also sends the odometry) started
+// late, so the map began with head F2's view alone and no odometry while the train already moved;
+// F1's first frames then came too late, and from then on every scan of both heads was registered to
+// a map of F2's patch of lining that the train was leaving. A registration that pitched 0.5 deg to
+// explain the along-track mismatch was taken, the prior carried it, and the lining 15-20 m ahead
+// appeared 13 cm inside the antennas' envelope. The pose must stay on the track and the map recover.
+TEST(PipelineDenseMap, AMapStartedByOneHeadWithoutOdometryRecoversAndNeverTiltsThePose) {
+  test::SimTunnelConfig c;
+  c.start_chainage_m = 0;
+  c.heads = {test::demo_head_f1(), test::demo_head_f2()};
+  c.obstacles.push_back(test::bracket_on_lining(0, 10.75, 67.0, {0.10, 0.15, 0.14}));
+  test::SimTunnel sim(c);
+  PipelineConfig pc = host::load_host_config(test::source("deploy/config/demo/host.yaml")).pipeline;
+  pc.head_end = {{"F1", 1}, {"F2", 1}};
+  Pipeline pipe(pc);
+  sim::ConstantSpeedMotion truth_motion;
+  truth_motion.epoch_ns = 1'000'000'000'000;
+  truth_motion.start_chainage_m = 0;
+  truth_motion.speed_m_s = c.speed_m_s;
+  ingest::AssembledFrame latest[2];
+  auto cycle = [&](size_t h, int64_t n, bool odometry) {
+    latest[h] = assembled(sim.head_frame(h, n), h ? "F2" : "F1", n, c.heads[h]);
+    CycleInput in;
+    in.time_ns = latest[h].start_ns + latest[h].duration_ns;
+    for (const auto& f : latest) {
+      if (!f.points.empty() && f.start_ns + f.duration_ns <= in.time_ns) in.frames.push_back(&f);
+    }
+    if (odometry) in.motion = sim.odometry_at(in.time_ns);
+    return pipe.process(in);
+  };
+  // F2 alone, no odometry, for three instants; F1's first two frames late; then both, with odometry.
+  for (int64_t n = 0; n < 3; ++n) cycle(1, n, false);
+  EXPECT_EQ(cycle(0, 0, true).ego.status, ego::Status::kOutOfOrder);
+  EXPECT_EQ(cycle(0, 1, true).ego.status, ego::Status::kOutOfOrder);
+  EXPECT_EQ(cycle(0, 2, true).ego.status, ego::Status::kJoined);
+  int ok_in_last_10 = 0;
+  double worst_tilt_deg = 0;
+  for (int64_t n = 3; n < 40; ++n) {
+    for (size_t h : {size_t{0}, size_t{1}}) {
+      const CycleOutput out = cycle(h, n, true);
+      if (h == 1) continue;
+      const Eigen::Isometry3d truth = sim::map_from_vehicle(sim.world(), truth_motion, out.ego.time_ns);
+      const Eigen::Matrix3d r = truth.linear().transpose() * out.ego.world_from_vehicle.linear();
+      worst_tilt_deg = std::max(worst_tilt_deg, Eigen::AngleAxisd(r).angle() * 180 / M_PI);
+      if (n >= 30 && out.ego.status == ego::Status::kOk) ++ok_in_last_10;
+    }
+  }
+  // 0.1 deg tilts the lining 20 m ahead by 3.5 cm, the envelope's margin.
+  EXPECT_LT(worst_tilt_deg, 0.1);
+  EXPECT_GE(ok_in_last_10, 9) << "the map did not recover: registration keeps failing";
 }
 
 }  // namespace
