@@ -2,6 +2,7 @@
 # processes tg-host and tg-arm-sim around them.
 add_library(tg_host_core STATIC
   ingest/frame_assembler.cpp
+  ingest/instant_queue.cpp
   ingest/odometry_buffer.cpp
   roi/roi_filter.cpp
   ego_motion/gaussian_voxel_map.cpp

@@ -25,6 +25,7 @@ HostConfig parse_host_config(config::Node& root) {
   if (auto a = root.optional_map("assembler")) {
     c.assembler.timeout_ns = a->integer("timeout_ms", {10, 2000, "ms"}, 150) * 1'000'000;
     c.assembler.max_pending_per_head = static_cast<int>(a->integer("max_pending_frames", {1, 16}, 3));
+    c.instants.wait_ns = a->integer("instant_wait_ms", {0, 100, "ms"}, c.instants.wait_ns / 1'000'000) * 1'000'000;
     a->finish();
   }
   c.frame_pairing_ms = static_cast<int>(root.integer("frame_pairing_ms", {0, 1000, "ms"}, c.frame_pairing_ms));

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "host/ingest/frame_assembler.hpp"
+#include "host/ingest/instant_queue.hpp"
 #include "host/output/modbus_link.hpp"
 #include "host/pipeline/pipeline.hpp"
 #include "host/safety/failsafe_monitor.hpp"
@@ -21,6 +22,7 @@ struct HostConfig {
   std::string log_level;
   std::vector<HeadEntry> heads;
   ingest::AssemblerConfig assembler;
+  ingest::InstantQueueConfig instants;  // assembler.instant_wait_ms
   pipeline::PipelineConfig pipeline;
   safety::SafetyConfig safety;
   bool modbus_enabled = true;

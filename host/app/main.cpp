@@ -24,6 +24,7 @@
 #include "host/decision/decision_log.hpp"
 #include "host/ego_motion/ego_motion_message.hpp"
 #include "host/ingest/frame_assembler.hpp"
+#include "host/ingest/instant_queue.hpp"
 #include "host/ingest/odometry_buffer.hpp"
 #include "host/output/messages.hpp"
 #include "host/output/modbus_link.hpp"
@@ -32,10 +33,6 @@
 #include "proto/channels.hpp"
 
 namespace {
-
-// Frames of different heads whose ends are this close are of one instant (the heads are not
-// triggered together: their frames end a few ms apart).
-constexpr int64_t kSameInstantNs = 50 * tg::clock::kNsPerMs;
 
 using namespace tg;
 
@@ -90,7 +87,7 @@ int run_host(int argc, char** argv) {
   std::unique_ptr<decision::DecisionLog> decision_log;
   if (!cfg.pipeline.decision.log_path.empty()) decision_log = std::make_unique<decision::DecisionLog>(cfg.pipeline.decision.log_path);
   std::map<std::string, ingest::AssembledFrame> latest;
-  std::vector<ingest::AssembledFrame> ready;
+  ingest::InstantQueue instants_queue(head_ids, cfg.instants);
 
   bus.subscribe<tg::lidar_chunk>(channel::kLidarPattern, [&](const std::string&, const tg::lidar_chunk& c, int64_t now) {
     if (!cfg.pipeline.head_end.count(c.head_id)) {
@@ -99,7 +96,7 @@ int run_host(int argc, char** argv) {
     }
     monitor.heard_head(c.head_id, now);
     std::string why;
-    for (auto& f : assembler.add(c, now, &why)) ready.push_back(std::move(f));
+    for (auto& f : assembler.add(c, now, &why)) instants_queue.push(std::move(f), now);
     if (!why.empty()) spdlog::debug("chunk of head {} dropped: {}", c.head_id, why);
   });
   bus.subscribe<tg::odometry>(channel::kOdometry, [&](const std::string&, const tg::odometry& m, int64_t now) {
@@ -133,7 +130,7 @@ int run_host(int argc, char** argv) {
       process::sleep_ms(100);
     }
     const int64_t now = clock::monotonic_ns();
-    for (auto& f : assembler.flush(now)) ready.push_back(std::move(f));
+    for (auto& f : assembler.flush(now)) instants_queue.push(std::move(f), now);
 
     std::array<int32_t, 4> retraction{};
     if (link) {
@@ -144,35 +141,20 @@ int run_host(int argc, char** argv) {
     }
     verdict = monitor.evaluate(now);
 
-    // One cycle per instant: frames of different heads ready together (a host that has fallen behind
-    // finds every head's frame of an instant queued) are processed in one cycle, as one scan, instead
-    // of one full cycle per head frame. A host that keeps up sees them one at a time, as before.
-    std::stable_sort(ready.begin(), ready.end(), [](const ingest::AssembledFrame& a, const ingest::AssembledFrame& b) {
-      return a.start_ns + a.duration_ns < b.start_ns + b.duration_ns;
-    });
-    for (size_t first = 0; first < ready.size() && !process::stop_requested();) {
-      const int64_t first_end_ns = ready[first].start_ns + ready[first].duration_ns;
-      size_t last = first + 1;
-      auto distinct_head = [&](size_t k) {
-        for (size_t g = first; g < k; ++g)
-          if (ready[g].head_id == ready[k].head_id) return false;
-        return true;
-      };
-      while (last < ready.size() && ready[last].start_ns + ready[last].duration_ns - first_end_ns <= kSameInstantNs &&
-             distinct_head(last)) {
-        ++last;
-      }
+    // One cycle per instant (ingest/instant_queue.hpp): the newest waits briefly for every live head's
+    // frame of it; the older instants of a backlog come at once.
+    auto instants = instants_queue.pop_ready(now);
+    for (size_t k = 0; k < instants.size() && !process::stop_requested(); ++k) {
       std::string id;
-      for (size_t g = first; g < last; ++g) {
-        id = ready[g].head_id;
-        latest[id] = std::move(ready[g]);
+      for (auto& f : instants[k]) {
+        id = f.head_id;
+        latest[id] = std::move(f);
       }
-      first = last;
       const auto& trigger = latest[id];  // the group's newest frame
       pipeline::CycleInput in;
       in.time_ns = trigger.start_ns + trigger.duration_ns;
       // A backlog's older instants are registered and densified only; the newest is decided on.
-      in.detect = first >= ready.size();
+      in.detect = k + 1 == instants.size();
       for (const auto& [hid, frame] : latest) {
         const int64_t age = in.time_ns - (frame.start_ns + frame.duration_ns);
         if (age >= 0 && age <= cfg.frame_pairing_ms * clock::kNsPerMs) in.frames.push_back(&frame);
@@ -238,7 +220,6 @@ int run_host(int argc, char** argv) {
         last_logged_retraction = r;
       }
     }
-    ready.clear();
 
     // The fail-safe does not wait for a frame: a silent head produces none.
     if (verdict.failsafe() != was_failsafe) {
@@ -307,10 +288,11 @@ int run_host(int argc, char** argv) {
   spdlog::info("summary: frames {} complete, {} incomplete ({} chunks missing, {} duplicate, {} late, {} malformed)",
                a.frames_complete, a.frames_incomplete, a.chunks_missing, a.chunks_duplicate, a.chunks_late,
                a.chunks_malformed);
-  spdlog::info("summary: {} cycles ({} more instants of a backlog registered only), {} with obstacles, {} obstacle "
-               "reports, {} cycles at warning or above",
-               summary.cycles, summary.cycles_caught_up, summary.cycles_with_obstacles, summary.obstacles_reported,
-               summary.warnings);
+  spdlog::info("summary: {} cycles ({} more instants of a backlog registered only; {} instants with every live head, "
+               "{} released after waiting {} ms for one), {} with obstacles, {} obstacle reports, {} cycles at warning or "
+               "above",
+               summary.cycles, summary.cycles_caught_up, instants_queue.instants_complete(), instants_queue.instants_timed_out(),
+               cfg.instants.wait_ns / clock::kNsPerMs, summary.cycles_with_obstacles, summary.obstacles_reported, summary.warnings);
   spdlog::info("summary: max retraction arm {} / antennas {} {} {} mm", summary.max_retraction_mm[0],
                summary.max_retraction_mm[1], summary.max_retraction_mm[2], summary.max_retraction_mm[3]);
   spdlog::info("summary: Modbus {} writes ({} fail-safe), {} reads, {} errors, {} connects; {} fail-safe episodes",
@@ -328,6 +310,8 @@ int run_host(int argc, char** argv) {
     j["head_restarts"] = a.head_restarts;
     j["cycles"] = summary.cycles;
     j["cycles_caught_up"] = summary.cycles_caught_up;
+    j["instants_complete"] = instants_queue.instants_complete();
+    j["instants_timed_out"] = instants_queue.instants_timed_out();
     j["cycles_with_obstacles"] = summary.cycles_with_obstacles;
     j["obstacle_reports"] = summary.obstacles_reported;
     j["warning_cycles"] = summary.warnings;

@@ -45,8 +45,14 @@ Plan plan_retraction(const std::vector<Eigen::Vector2f>& profile, const envelope
     for (size_t a = 1; a < env.actuators.size(); ++a) {
       const auto& act = env.actuators[a];
       int32_t ra = 0;
-      while (least_clearance(profile, act.contour_m, arm_offset + act.retract_direction * (ra * 1e-3)) < margin_m) {
-        ra += step_mm;
+      for (;;) {
+        const double c = least_clearance(profile, act.contour_m, arm_offset + act.retract_direction * (ra * 1e-3));
+        if (c >= margin_m) break;
+        // Moving a contour by d (a unit direction) changes no distance by more than d, so no step
+        // nearer than the shortfall clears: the first clearing step is found without trying each
+        // (the step-by-step search was a third of the host's time among catenary frames).
+        const auto shortfall_steps = static_cast<int32_t>(std::ceil((margin_m - c) * 1e3 / step_mm - 1e-9));
+        ra += step_mm * std::max<int32_t>(1, shortfall_steps);
         if (ra > max_mm) return false;
       }
       r[a] = ra;

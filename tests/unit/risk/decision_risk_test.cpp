@@ -7,9 +7,11 @@
 
 #include <cstdio>
 #include <fstream>
+#include <random>
 
 #include "host/decision/decision.hpp"
 #include "host/decision/decision_log.hpp"
+#include "host/envelope/contour.hpp"
 
 namespace tg::decision {
 namespace {
@@ -180,6 +182,72 @@ TEST(PlanRetraction, TheDecisionPlansAgainstTheProfileWithTheAllowance) {
   EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_WARNING);
   EXPECT_EQ(c.retraction_mm[0], 0);
   EXPECT_EQ(c.retraction_mm[1], 40);  // 10 mm above the face: 20 for the margin + 20 for the allowance
+}
+
+// The plan skips the retractions its shortfall rules out; it must find exactly what trying every step
+// finds (the first clearing one), on profiles of every kind: above, beside and through the antenna.
+TEST(PlanRetraction, SkippingByTheShortfallFindsWhatTryingEveryStepFinds) {
+  auto clearance = [](const std::vector<Eigen::Vector2f>& profile, const envelope::Polygon& c, const Eigen::Vector2d& off) {
+    double least = INFINITY;
+    for (const auto& p : profile) least = std::min(least, envelope::signed_distance(c, p.cast<double>() - off));
+    return least;
+  };
+  // The reference: the arm as plan_retraction moves it, each antenna tried step by step.
+  auto reference = [&](const envelope::EnvelopeConfig& env, const std::vector<Eigen::Vector2f>& profile) {
+    auto antennas_at = [&](int32_t r0, std::array<int32_t, 4>& r) {
+      const Eigen::Vector2d arm_offset = env.actuators[0].retract_direction * (r0 * 1e-3);
+      if (clearance(profile, env.actuators[0].contour_m, arm_offset) < 0.03) return false;
+      r = {r0, 0, 0, 0};
+      int32_t ra = 0;
+      while (clearance(profile, env.actuators[1].contour_m, arm_offset + env.actuators[1].retract_direction * (ra * 1e-3)) < 0.03) {
+        ra += 10;
+        if (ra > 1000) return false;
+      }
+      r[1] = ra;
+      return true;
+    };
+    std::array<int32_t, 4> r{};
+    if (antennas_at(0, r)) return Plan{r, true};
+    for (int32_t r0 = 50; r0 <= 1049; r0 += 50) {
+      const int32_t hi = std::min<int32_t>(r0, 1000);
+      if (!antennas_at(hi, r)) continue;
+      std::array<int32_t, 4> best = r;
+      for (int32_t f = hi - 10; f > hi - 50 && f > 0; f -= 10) {
+        if (!antennas_at(f, r)) break;
+        best = r;
+      }
+      return Plan{best, true};
+    }
+    return Plan{};
+  };
+  // Straight down (a tube through the antenna cannot be cleared), and an arm that swings sideways.
+  auto down = mast_and_antenna(), swing = mast_and_antenna();
+  swing.actuators[0].retract_direction = Eigen::Vector2d(-0.6, -0.8);
+  swing.actuators[1].retract_direction = Eigen::Vector2d(-0.3, -1.0).normalized();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> y(-0.8f, 0.8f), z(6.6f, 7.6f), n(3, 30);
+  int feasible = 0, moved = 0, by_arm = 0;
+  for (int k = 0; k < 400; ++k) {
+    std::vector<Eigen::Vector2f> profile;
+    const int points = static_cast<int>(n(rng));
+    for (int i = 0; i < points; ++i) profile.emplace_back(y(rng), z(rng));
+    if (k % 4 < 2) {  // a vertical tube at a random y, alone (either arm)
+      profile.clear();
+      const float ty = y(rng);
+      for (float tz = 5.0f; tz <= 7.6f; tz += 0.05f) profile.emplace_back(ty, tz);
+    }
+    const auto& env = k % 2 ? swing : down;
+    const Plan got = plan_retraction(profile, env, 0.03, 10, 1000), want = reference(env, profile);
+    ASSERT_EQ(got.feasible, want.feasible) << k;
+    ASSERT_EQ(got.retraction_mm, want.retraction_mm) << k;
+    feasible += got.feasible;
+    moved += got.feasible && got.retraction_mm[1] > 0;
+    by_arm += got.feasible && got.retraction_mm[0] > 0;
+  }
+  // The draw covers the cases: cleared by the antenna, by the arm, and not at all.
+  EXPECT_GT(moved, 30);
+  EXPECT_GT(by_arm, 10);
+  EXPECT_GT(400 - feasible, 10);
 }
 
 TEST(PlanRetraction, ATubeThroughTheAntennaNeedsTheArmOrCannotBeCleared) {
