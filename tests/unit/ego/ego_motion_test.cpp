@@ -252,19 +252,38 @@ ingest::AssembledFrame assembled(const lidar::LidarFrame& lf, const std::string&
   return f;
 }
 
+// The demo's heads F1 and F2 (both end A) over a tunnel with one bracket: the integration tests' system.
+test::SimTunnelConfig two_heads_and_a_bracket() {
+  test::SimTunnelConfig c;
+  c.start_chainage_m = 0;
+  c.heads = {test::demo_head_f1(), test::demo_head_f2()};
+  c.obstacles.push_back(test::bracket_on_lining(0, 10.75, 67.0, {0.10, 0.15, 0.14}));
+  return c;
+}
+
+PipelineConfig demo_pipeline_of_f1_f2() {
+  PipelineConfig pc = host::load_host_config(test::source("deploy/config/demo/host.yaml")).pipeline;
+  pc.head_end = {{"F1", 1}, {"F2", 1}};
+  return pc;
+}
+
+// The simulator's train motion of such a tunnel (SimTunnel's epoch), for the true pose.
+sim::ConstantSpeedMotion truth_motion_of(const test::SimTunnelConfig& c) {
+  sim::ConstantSpeedMotion m;
+  m.epoch_ns = 1'000'000'000'000;
+  m.start_chainage_m = c.start_chainage_m;
+  m.speed_m_s = c.speed_m_s;
+  return m;
+}
+
 // Two heads on one clock, cycles as tg-host runs them: each frame triggers one, paired with the
 // other head's latest, in either arrival order. The second frame of an instant joins the first (its
 // pose, its keyframe): a scan of one head must never be registered to a map of the other head's
 // part of the lining alone (that put the vehicle 16 cm off in the live system).
 TEST(PipelineDenseMap, TwoHeadsOfOneInstantShareOnePoseAndOneKeyframe) {
-  test::SimTunnelConfig c;
-  c.start_chainage_m = 0;
-  c.heads = {test::demo_head_f1(), test::demo_head_f2()};
-  c.obstacles.push_back(test::bracket_on_lining(0, 10.75, 67.0, {0.10, 0.15, 0.14}));
+  const test::SimTunnelConfig c = two_heads_and_a_bracket();
   test::SimTunnel sim(c);
-  PipelineConfig pc = host::load_host_config(test::source("deploy/config/demo/host.yaml")).pipeline;
-  pc.head_end = {{"F1", 1}, {"F2", 1}};
-  Pipeline pipe(pc);
+  Pipeline pipe(demo_pipeline_of_f1_f2());
   ingest::AssembledFrame latest[2];
   CycleOutput out;
   for (int n = 0; n < 20; ++n) {
@@ -283,25 +302,13 @@ TEST(PipelineDenseMap, TwoHeadsOfOneInstantShareOnePoseAndOneKeyframe) {
       }
     }
   }
-  const Eigen::Isometry3d truth = sim::map_from_vehicle(sim.world(), [&] {
-    sim::ConstantSpeedMotion m;
-    m.epoch_ns = 1'000'000'000'000;
-    m.start_chainage_m = 0;
-    m.speed_m_s = c.speed_m_s;
-    return m;
-  }(), out.ego.time_ns);
+  const Eigen::Isometry3d truth = sim::map_from_vehicle(sim.world(), truth_motion_of(c), out.ego.time_ns);
   const Eigen::Vector3d e = out.ego.world_from_vehicle.translation() - truth.translation();
   EXPECT_LT(std::hypot(e.y(), e.z()), 0.01) << e.transpose();
   EXPECT_NEAR(e.x(), 0.0, 0.01);
   EXPECT_EQ(out.map_frames, 10);  // instants, each with both heads
   EXPECT_GT(pipe.dense_map().size(), 10u * 2u * 20'000u);
 }
-
-}  // namespace
-}  // namespace tg::pipeline
-
-namespace tg::pipeline {
-namespace {
 
 // What a loaded CI machine did to the live system: head F1 (which also sends the odometry) started
 // late, so the map began with head F2's view alone and no odometry while the train already moved;
@@ -310,18 +317,10 @@ namespace {
 // explain the along-track mismatch was taken, the prior carried it, and the lining 15-20 m ahead
 // appeared 13 cm inside the antennas' envelope. The pose must stay on the track and the map recover.
 TEST(PipelineDenseMap, AMapStartedByOneHeadWithoutOdometryRecoversAndNeverTiltsThePose) {
-  test::SimTunnelConfig c;
-  c.start_chainage_m = 0;
-  c.heads = {test::demo_head_f1(), test::demo_head_f2()};
-  c.obstacles.push_back(test::bracket_on_lining(0, 10.75, 67.0, {0.10, 0.15, 0.14}));
+  const test::SimTunnelConfig c = two_heads_and_a_bracket();
   test::SimTunnel sim(c);
-  PipelineConfig pc = host::load_host_config(test::source("deploy/config/demo/host.yaml")).pipeline;
-  pc.head_end = {{"F1", 1}, {"F2", 1}};
-  Pipeline pipe(pc);
-  sim::ConstantSpeedMotion truth_motion;
-  truth_motion.epoch_ns = 1'000'000'000'000;
-  truth_motion.start_chainage_m = 0;
-  truth_motion.speed_m_s = c.speed_m_s;
+  Pipeline pipe(demo_pipeline_of_f1_f2());
+  const sim::ConstantSpeedMotion truth_motion = truth_motion_of(c);
   ingest::AssembledFrame latest[2];
   auto cycle = [&](size_t h, int64_t n, bool odometry) {
     latest[h] = assembled(sim.head_frame(h, n), h ? "F2" : "F1", n, c.heads[h]);
