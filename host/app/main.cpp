@@ -165,8 +165,9 @@ int run_host(int argc, char** argv) {
       if (!in.detect) {
         const auto caught_up = pipe.process(in);
         ++summary.cycles_caught_up;
-        bus.publish(channel::kEgoMotion, ego::to_message(caught_up.ego, ++cycle, static_cast<int>(pipe.dense_map().size()), caught_up.map_frames,
-                                                         static_cast<double>(clock::monotonic_ns() - process_start_ns) * 1e-6));
+        const double caught_up_ms = static_cast<double>(clock::monotonic_ns() - process_start_ns) * 1e-6;
+        bus.publish(channel::kEgoMotion, ego::to_message(caught_up.ego, ++cycle, static_cast<int>(pipe.dense_map().size()),
+                                                         caught_up.map_frames, caught_up_ms));
         count_ego_status(caught_up.ego.status);
         continue;
       }

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -154,6 +155,17 @@ std::map<int64_t, json> obstacle_cycles(const std::string& path) {
   return by_time;
 }
 
+// Every field alike, the chainage (the one double: the odometry interpolated at the frame's time) to a
+// micrometre: live and replayed, the host may hold a different pair of odometry samples around that
+// time when it processes the frame, and two pairs of one constant speed differ in the last bit.
+bool same_obstacles(json a, json b) {
+  if (a.size() != b.size()) return false;
+  for (auto* list : {&a, &b}) {
+    for (auto& o : *list) o["chainage_m"] = std::llround(o["chainage_m"].get<double>() * 1e6);
+  }
+  return a == b;
+}
+
 TEST(Tools, ReplayedLogGivesTheSameObstaclesAsTheLiveRun) {
   if (!test::exists("/usr/bin/lcm-logger") || !test::exists("/usr/bin/lcm-logplayer")) {
     GTEST_SKIP() << "lcm-logger / lcm-logplayer not installed (package liblcm-bin)";
@@ -207,7 +219,7 @@ TEST(Tools, ReplayedLogGivesTheSameObstaclesAsTheLiveRun) {
     live_obstacles += static_cast<int64_t>(la["obstacles"].size());
     if (la["map_points"] != it->second["map_points"]) continue;  // a frame lost on one side only
     ++same_input;
-    if (la["obstacles"] == it->second["obstacles"]) ++identical;
+    if (same_obstacles(la["obstacles"], it->second["obstacles"])) ++identical;
     else ADD_FAILURE() << "cycle at " << t << " differs:\nlive   " << la.dump() << "\nreplay " << it->second.dump();
   }
   std::printf("replay: %zu live cycles, %zu replayed, %zu common, %zu with the same input, %zu identical, %lld live obstacles\n",
