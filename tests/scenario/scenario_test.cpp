@@ -48,15 +48,21 @@ std::string pass(const RunResult& r, const std::string& requirement_start) {
   return row ? (*row)["pass"].get<std::string>() : "missing row";
 }
 
-// Skips when a tool is missing; fails when the run did not complete; checks that the host ran a
-// cycle for most instants (10 Hz; a host that keeps up runs one per head frame, one that has fallen
-// behind one per instant with every head's frame), so that a host that cannot keep up at all does
-// not pass as merely slow.
+// Skips when a tool is missing; fails when the run did not complete; checks that the host processed
+// most instants (10 Hz, one cycle per instant with every head's frame) and decided on a good part of
+// them (a host that has fallen behind registers a backlog's older instants only and decides on the
+// newest: tg-host's summary counts both), so that a host that cannot keep up at all does not pass as
+// merely slow.
 #define REQUIRE_RUN(r, duration_s)                                                                      \
   do {                                                                                                  \
     if (!(r).ok && (r).why.find("not installed") != std::string::npos) GTEST_SKIP() << (r).why;        \
     ASSERT_TRUE((r).ok) << (r).why;                                                                     \
-    EXPECT_GT((r).score["cycles"].get<double>(), 0.6 * 10 * (duration_s - 1.5)) << "host cycles missing"; \
+    const double instants_ = 10 * (duration_s - 1.5);                                                   \
+    const double decided_ = (r).host_summary.value("cycles", 0.0);                                      \
+    EXPECT_GT(decided_ + (r).host_summary.value("cycles_caught_up", 0.0), 0.6 * instants_)              \
+        << "host cycles missing";                                                                       \
+    EXPECT_GT(decided_, 0.3 * instants_) << "the host decided on too few instants";                     \
+    EXPECT_GT((r).score["cycles"].get<double>(), 0.3 * instants_) << "obstacle lists missing";          \
   } while (0)
 
 // An obstacle warned while its intruding part was at least `metres` ahead.
