@@ -216,7 +216,12 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
     const double var_s = sum_s2 / n - (sum_s / n) * (sum_s / n);
     const double slope = var_s > 1e-6 ? (sum_sh / n - (sum_s / n) * (sum_h / n)) / var_s : 0.0;
     o.obstacle_class = classify(o, along, across, slope, proud_median, intrusion_only, cfg);
-    if (o.obstacle_class == tg::obstacle::CLASS_RAISED_OBJECT && on_lining && n_yz.squaredNorm() > 0.5) {
+    // A compact object stands on the lining beside the antennas; beside the arm's mast (actuator 0,
+    // a metre and more from the lining) the "lining" of the filter's cells is whatever surface is
+    // there, often the anchor's wires themselves, and moving a fragment of them "half its height off
+    // that lining" put it 0.46 m below the wire it was on (a false alarm in the anchor scenario).
+    const bool beside_lining = o.actuator != 0;
+    if (o.obstacle_class == tg::obstacle::CLASS_RAISED_OBJECT && on_lining && beside_lining && n_yz.squaredNorm() > 0.5) {
       // Its across width: the box's extent across the track and the lining normal.
       const Eigen::Vector3d across_dir = normal.cross(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitX()).normalized();
       double lo = INFINITY, hi = -INFINITY;
