@@ -118,10 +118,19 @@ int run_host(int argc, char** argv) {
   spdlog::info("host: {} head(s), Modbus {}", head_ids.size(),
                cfg.modbus_enabled ? cfg.modbus.host + ":" + std::to_string(cfg.modbus.port) : std::string("disabled"));
 
-  auto count_ego_status = [&](ego::Status status) {
-    if (++summary.ego_status[std::string(ego::to_string(status))] == 1 && status != ego::Status::kOk &&
-        status != ego::Status::kInitialised) {
-      spdlog::warn("ego-motion: {} (first time)", ego::to_string(status));
+  // Every cycle's ego-motion, decided or caught up: published, counted, a new status said once.
+  auto report_ego = [&](const pipeline::CycleOutput& out, double process_ms) {
+    bus.publish(channel::kEgoMotion, ego::to_message(out.ego, cycle, static_cast<int>(pipe.dense_map().size()),
+                                                     out.map_frames, process_ms));
+    const auto& e = out.ego;
+    if (e.status == ego::Status::kRegistrationFailed) {
+      spdlog::debug("ego-motion: registration distrusted: {} of {} points inliers, score {:.3f} m, correction {:.3f} m, "
+                    "{} iterations", static_cast<int>(e.inlier_fraction * e.keypoints), e.keypoints, e.score_m, e.correction_m,
+                    e.iterations);
+    }
+    if (++summary.ego_status[std::string(ego::to_string(e.status))] == 1 && e.status != ego::Status::kOk &&
+        e.status != ego::Status::kInitialised) {
+      spdlog::warn("ego-motion: {} (first time)", ego::to_string(e.status));
     }
   };
   while (!process::stop_requested()) {
@@ -162,17 +171,15 @@ int run_host(int argc, char** argv) {
       in.motion = odometry.at(in.time_ns);
       in.retraction_mm = retraction;
       const int64_t process_start_ns = clock::monotonic_ns();
+      pipeline::CycleOutput out = pipe.process(in);
+      const double process_ms = static_cast<double>(clock::monotonic_ns() - process_start_ns) * 1e-6;
       if (!in.detect) {
-        const auto caught_up = pipe.process(in);
+        ++cycle;
         ++summary.cycles_caught_up;
-        const double caught_up_ms = static_cast<double>(clock::monotonic_ns() - process_start_ns) * 1e-6;
-        bus.publish(channel::kEgoMotion, ego::to_message(caught_up.ego, ++cycle, static_cast<int>(pipe.dense_map().size()),
-                                                         caught_up.map_frames, caught_up_ms));
-        count_ego_status(caught_up.ego.status);
+        report_ego(out, process_ms);
         continue;
       }
-      last_cycle = pipe.process(in);
-      const double process_ms = static_cast<double>(clock::monotonic_ns() - process_start_ns) * 1e-6;
+      last_cycle = std::move(out);
       // Input the pipeline could not trust: no guess, the fail-safe (held for a head timeout).
       if (!last_cycle.problem.empty()) {
         if (summary.bad_input_cycles++ == 0) spdlog::warn("bad input: {} (first time)", last_cycle.problem);
@@ -188,15 +195,7 @@ int run_host(int argc, char** argv) {
         summary.max_retraction_mm[a] = std::max(summary.max_retraction_mm[a], last_cycle.command.retraction_mm[static_cast<size_t>(a)]);
       }
       bus.publish(channel::kObstacles, output::to_obstacle_list(last_cycle, cycle));
-      bus.publish(channel::kEgoMotion, ego::to_message(last_cycle.ego, cycle, static_cast<int>(pipe.dense_map().size()),
-                                                       last_cycle.map_frames, process_ms));
-      if (last_cycle.ego.status == ego::Status::kRegistrationFailed) {
-        const auto& e = last_cycle.ego;
-        spdlog::debug("ego-motion: registration distrusted: {} of {} points inliers, score {:.3f} m, correction {:.3f} m, "
-                      "{} iterations", static_cast<int>(e.inlier_fraction * e.keypoints), e.keypoints, e.score_m, e.correction_m,
-                      e.iterations);
-      }
-      count_ego_status(last_cycle.ego.status);
+      report_ego(last_cycle, process_ms);
       auto risk = output::to_risk_decision(last_cycle, cycle);
       risk.failsafe = verdict.failsafe();
       risk.failsafe_reason = verdict.text;
