@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "common/config.hpp"
 
@@ -36,9 +37,10 @@ double quantile(std::vector<double> v, double q) {
 // only part of it.
 //  - Out of the lining: the lining (each point's foot, proud_m behind it) plus half its height; its
 //    lower part is not watched (the band) and its far side not seen, so the points sit near its top.
-//    The height here is its most proud point: a blended return (below) is always less proud than the
-//    surface it blends, and the range noise across the lining is a quarter of the range noise (the
-//    beams graze the lining at about 14 degrees), so the top is under-estimated, rarely over.
+//    The height of a thin object is its most proud point: a blended return (below) is always less
+//    proud than the surface it blends, and the range noise across the lining is a quarter of the range
+//    noise (the beams graze the lining at about 14 degrees), so the top is under-estimated, rarely
+//    over. A wider one shows a top of its own: the median of that top (compact_shape).
 //  - Along the track: the beams run nearly along the track, and a thin object's returns blend with the
 //    lining behind it (a 5 cm footprint on a 1 cm bolt), which puts them further along the beam, up to
 //    tens of centimetres; none come nearer than its face. So its face is a low quantile of the
@@ -46,27 +48,75 @@ double quantile(std::vector<double> v, double q) {
 //    measurable through that spread and is taken as its width across (round or square footprint), at
 //    most the points' own span. Only for objects narrower than kBlendWidth (the beams' footprint a
 //    few metres ahead): a wider one returns pure echoes, whose noise is even about its surface, and a
-//    low quantile of those lies before its face (a catenary frame's tube was reported 7 cm before it).
+//    low quantile of those lies before its face (a catenary frame's tube was reported 7 cm before it);
+//    its face and its top are told apart instead, and the top measures its thickness (compact_shape).
 // Its volume follows from the same measures: height (to its top) x width across x that thickness,
 // x pi / 4 for a round footprint. The box of the points instead takes the blended returns' spread
 // along the track for its thickness (several times a bolt's) and the watched part for its height.
 struct CompactShape {
   double along_m, normal_m;               // centre minus the points' mean: along the track (ahead), out of the lining
   double height_m, across_m, thickness_m;  // its extents: out of the lining, across, along the track
+  std::optional<bool> round;              // its footprint, when its face tells (compact_shape)
 };
-CompactShape compact_shape(const std::vector<double>& ahead_m, const std::vector<double>& proud_m, double across_m, double front_quantile) {
-  const double height_m = *std::max_element(proud_m.begin(), proud_m.end());
+// across_m: each point's position across the track (and the lining normal).
+CompactShape compact_shape(const std::vector<double>& ahead_m, const std::vector<double>& proud_m, const std::vector<double>& across_m,
+                           double sigma_m, double front_quantile) {
+  const auto [across_lo, across_hi] = std::minmax_element(across_m.begin(), across_m.end());
+  const double width_m = *across_hi - *across_lo, middle_m = 0.5 * (*across_hi + *across_lo);
+  double height_m = *std::max_element(proud_m.begin(), proud_m.end());
   double mean_ahead = 0, mean_proud = 0;
   for (double a : ahead_m) mean_ahead += a;
   for (double p : proud_m) mean_proud += p;
   mean_ahead /= static_cast<double>(ahead_m.size());
   mean_proud /= static_cast<double>(proud_m.size());
-  constexpr double kBlendWidth = 0.03;
-  if (across_m >= kBlendWidth) return {0.0, 0.5 * height_m - mean_proud, height_m, across_m, across_m};
+  constexpr double kBlendWidth = 0.03, kTopQuantile = 0.9;
+  constexpr double kRoundCurve = 0.085;  // half the curve of a round face (above), in widths
+  if (width_m >= kBlendWidth) {
+    // Pure echoes, from its face (the beams meet it nearly head-on) and its top (at a grazing angle,
+    // spread evenly along the track from the face to its back edge, which no edge hides from a sensor
+    // further out of the lining). The top's points are those within the spread of the highest; the
+    // face is the median distance ahead of the others, the thickness along the track the top's reach
+    // behind the face (a high quantile, scaled to the whole of an even spread), the centre half of it
+    // behind the face. From the points' mean, which the face dominates, a 10 cm bracket's centre came
+    // out 3 cm before it.
+    const double top_band = std::max(2.0 * sigma_m, 0.01);
+    std::vector<double> face, top, top_proud;
+    // Its footprint: a round one's face curves away from the sensor towards its sides (the points
+    // across the outer halves lie 0.17 of its width further ahead than those across the middle, on
+    // average), a square one's is straight.
+    double inner_sum = 0, outer_sum = 0;
+    size_t inner_n = 0, outer_n = 0;
+    for (size_t k = 0; k < ahead_m.size(); ++k) {
+      const bool on_top = proud_m[k] >= height_m - top_band;
+      (on_top ? top : face).push_back(ahead_m[k]);
+      if (on_top) {
+        top_proud.push_back(proud_m[k]);
+      } else if (std::abs(across_m[k] - middle_m) < 0.25 * width_m) {
+        inner_sum += ahead_m[k];
+        ++inner_n;
+      } else {
+        outer_sum += ahead_m[k];
+        ++outer_n;
+      }
+    }
+    constexpr size_t kMinSide = 4;
+    if (top.size() < kMinSide || face.size() < kMinSide) return {0.0, 0.5 * height_m - mean_proud, height_m, width_m, width_m, {}};
+    std::optional<bool> round;
+    if (inner_n >= kMinSide && outer_n >= kMinSide) {
+      round = outer_sum / static_cast<double>(outer_n) - inner_sum / static_cast<double>(inner_n) > kRoundCurve * width_m;
+    }
+    // Its height: the top's median, not its highest point, which the top's spread (1-2 cm in a dense
+    // map of 10 frames) lifts: a 14 cm bracket measured 15-16 cm.
+    height_m = median(top_proud);
+    const double front = median(face);
+    const double span = quantile(ahead_m, 1.0) - front;
+    const double thickness = std::clamp((quantile(top, kTopQuantile) - front) / kTopQuantile, 0.0, std::max(0.0, span));
+    return {front + 0.5 * thickness - mean_ahead, 0.5 * height_m - mean_proud, height_m, width_m, thickness, round};
+  }
   const double front = quantile(ahead_m, front_quantile);
   const double span = quantile(ahead_m, 1.0) - front;
-  const double thickness = std::min(across_m, span);
-  return {front + 0.5 * thickness - mean_ahead, 0.5 * height_m - mean_proud, height_m, across_m, thickness};
+  const double thickness = std::min(width_m, span);
+  return {front + 0.5 * thickness - mean_ahead, 0.5 * height_m - mean_proud, height_m, width_m, thickness, {}};
 }
 
 constexpr double kPi = 3.14159265358979323846;
@@ -117,7 +167,7 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
   std::vector<Obstacle> out;
   out.reserve(clusters.members.size());
   std::vector<Eigen::Vector3d> xyz;
-  std::vector<double> clearance, clearance_now, proud, lining, sigma, seed_proud, ahead_of;
+  std::vector<double> clearance, clearance_now, proud, lining, sigma, seed_proud, ahead_of, across_of;
   for (const auto& members : clusters.members) {
     Obstacle o;
     o.points = static_cast<int>(members.size());
@@ -224,13 +274,10 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
     if (o.obstacle_class == tg::obstacle::CLASS_RAISED_OBJECT && on_lining && beside_lining && n_yz.squaredNorm() > 0.5) {
       // Its across width: the box's extent across the track and the lining normal.
       const Eigen::Vector3d across_dir = normal.cross(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitX()).normalized();
-      double lo = INFINITY, hi = -INFINITY;
-      for (const auto& p : xyz) {
-        lo = std::min(lo, p.dot(across_dir));
-        hi = std::max(hi, p.dot(across_dir));
-      }
-      const CompactShape d = compact_shape(ahead_of, proud, hi - lo, cfg.front_quantile);
-      o.volume_m3 = d.height_m * d.across_m * d.thickness_m * (shape.round ? kPi / 4 : 1.0);
+      across_of.clear();
+      for (const auto& p : xyz) across_of.push_back(p.dot(across_dir));
+      const CompactShape d = compact_shape(ahead_of, proud, across_of, noise_m, cfg.front_quantile);
+      o.volume_m3 = d.height_m * d.across_m * d.thickness_m * (d.round.value_or(shape.round) ? kPi / 4 : 1.0);
       // Ahead is along the direction of travel; the path's heading turns it on a curve.
       const Eigen::Vector3d forward = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(o.direction, 0, 0);
       o.centroid_m += d.along_m * forward + d.normal_m * normal;

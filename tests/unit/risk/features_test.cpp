@@ -97,5 +97,27 @@ TEST(Position, TallBracketIsReportedAtItsVolumesCentreNotAtItsPointsMean) {
   EXPECT_NEAR(o.chainage_m, 100 + x0 + 0.02, 0.02);
 }
 
+TEST(Position, WideBracketIsReportedAtItsMiddleAlongTheTrackNotAtItsFace) {
+  // A bracket 100 mm along the track, 150 mm across, 140 mm out of the lining above antenna 2, 6 m
+  // ahead: its echoes are pure, from its face (most) and its top; the points' mean sits at the face's
+  // side of its centre, 2-3 cm before it, and a square footprint would take it 150 mm thick (+50 % volume).
+  risk_test::SceneConfig scene;
+  const double lining_z = 7.891, x0 = 6.75, along = 0.10, across = 0.15, h = 0.14;
+  scene.boxes.push_back({{x0, -0.5 * across, lining_z - h}, {x0 + along, 0.5 * across, lining_z + 0.02}});
+  envelope::SweptEnvelope env(risk_test::demo_envelope());
+  const auto map = risk_test::make_dense_map(scene);
+  pipeline::DetectionWorkspace ws;
+  const auto d = pipeline::detect_obstacles(map, env, {1, 0.0}, 100.0, pipeline::DetectionConfig{}, ws);
+  ASSERT_GE(d.obstacles.size(), 1u);
+  const auto& o = *std::max_element(d.obstacles.begin(), d.obstacles.end(), [](const auto& a, const auto& b) { return a.points < b.points; });
+  EXPECT_EQ(o.obstacle_class, 1);  // raised object
+  EXPECT_NEAR(o.chainage_m, 100 + x0 + 0.5 * along, 0.01);
+  // Half way out of the lining, to 2 cm: the lining is tilted 23 degrees across it, so its top stands
+  // 108-172 mm out of the lining, and the top is told by its highest part.
+  EXPECT_NEAR(o.centroid_m.z(), lining_z - 0.5 * h, 0.02) << o.centroid_m.transpose();
+  // Height x width x thickness of what is inside the tunnel (first order in the tilt: 0.1 x 0.15 x 0.14).
+  EXPECT_NEAR(o.volume_m3 / (along * across * h), 1.0, 0.15) << o.volume_m3;
+}
+
 }  // namespace
 }  // namespace tg::features
