@@ -60,16 +60,19 @@ class Cells {
     for (int a = 0; a < actuators_; ++a) {
       perimeter_.push_back(env.perimeter_m(a));
       u_bins_.push_back(std::max(1, static_cast<int>(std::lround(perimeter_.back() / cfg.cell_across_m))));
+      u_scale_.push_back(u_bins_.back() / perimeter_.back());
       max_u_ = std::max(max_u_, u_bins_.back());
     }
+    inv_along_ = 1.0 / cfg.cell_along_m;
   }
   size_t size() const { return static_cast<size_t>(2 * actuators_ * s_bins_ * max_u_); }
+  // Multiplications by precomputed inverses: these run for every zone point.
   int s_bin(double ahead_m) const {
-    return std::clamp(static_cast<int>(std::floor((ahead_m - near_m_) / cfg_.cell_along_m)), 0, s_bins_ - 1);
+    return std::clamp(static_cast<int>(std::floor((ahead_m - near_m_) * inv_along_)), 0, s_bins_ - 1);
   }
   int u_bin(int a, double u_m) const {
-    const int nu = u_bins_[static_cast<size_t>(a)];
-    return std::clamp(static_cast<int>(u_m / perimeter_[static_cast<size_t>(a)] * nu), 0, nu - 1);
+    const auto k = static_cast<size_t>(a);
+    return std::clamp(static_cast<int>(u_m * u_scale_[k]), 0, u_bins_[k] - 1);
   }
   // -1 when outside (an s bin beyond the ends).
   long index(int dir, int a, int sb, int ub) const {
@@ -78,7 +81,11 @@ class Cells {
     ub = ((ub % nu) + nu) % nu;
     return ((static_cast<long>(dir > 0 ? 0 : 1) * actuators_ + a) * s_bins_ + sb) * max_u_ + ub;
   }
-  long index_of(const envelope::ZonePoint& z) const { return index(z.direction, z.contour, s_bin(z.ahead_m), u_bin(z.contour, z.u_m)); }
+  // The point's own cell: its bins are in range, so no wrapping (an integer division, per point).
+  long index_of(const envelope::ZonePoint& z) const {
+    return ((static_cast<long>(z.direction > 0 ? 0 : 1) * actuators_ + z.contour) * s_bins_ + s_bin(z.ahead_m)) * max_u_ +
+           u_bin(z.contour, z.u_m);
+  }
   double perimeter(int a) const { return perimeter_[static_cast<size_t>(a)]; }
   int u_bins(int a) const { return u_bins_[static_cast<size_t>(a)]; }
 
@@ -86,7 +93,8 @@ class Cells {
   const FilterConfig& cfg_;
   int actuators_ = 0, s_bins_ = 0, max_u_ = 0;
   double near_m_ = 0;
-  std::vector<double> perimeter_;
+  double inv_along_ = 0;
+  std::vector<double> perimeter_, u_scale_;
   std::vector<int> u_bins_;
 };
 
@@ -172,12 +180,12 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
   std::vector<Lining> lining(n_cells);
   std::vector<Sample> samples;
   std::vector<float> meds, sigmas;
-  auto lining_at = [&](const envelope::ZonePoint& z) -> const Lining& {
-    const int dir = z.direction, a = z.contour, sb = cells.s_bin(z.ahead_m), ub = cells.u_bin(a, z.u_m);
-    const auto ci = static_cast<size_t>(cells.index(dir, a, sb, ub));
+  // ci: the point's cell (cell_of).
+  auto lining_at = [&](const envelope::ZonePoint& z, size_t ci) -> const Lining& {
     Lining& l = lining[ci];
     if (l.computed) return l;
     l.computed = true;
+    const int dir = z.direction, a = z.contour, sb = cells.s_bin(z.ahead_m), ub = cells.u_bin(a, z.u_m);
     const double perimeter = cells.perimeter(a);
     const double u0 = (ub + 0.5) * perimeter / cells.u_bins(a);
     samples.clear();
@@ -221,8 +229,8 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
   // monitor contour (the lining between antennas) only what stands proud counts, up to the lining
   // window: nothing there can intrude, and the lining's distance to it is its own.
   const double band_edge = std::max(band_m, margin);
-  auto lining_of = [&](const envelope::ZonePoint& z, double* lining_m, double* sigma_m) {
-    const Lining& l = lining_at(z);
+  auto lining_of = [&](const envelope::ZonePoint& z, size_t ci, double* lining_m, double* sigma_m) {
+    const Lining& l = lining_at(z, ci);
     *lining_m = cfg.nominal_gap_m;
     *sigma_m = cfg.fallback_sigma_m;
     if (!l.known) return false;
@@ -239,7 +247,7 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     if (z.clearance_m >= cfg.lining_window_m) continue;
     const bool monitor = env.is_monitor(z.contour);
     double lining_m, sigma_m;
-    const bool lining_known = lining_of(z, &lining_m, &sigma_m);
+    const bool lining_known = lining_of(z, static_cast<size_t>(cell_of[i]), &lining_m, &sigma_m);
     const double seed_proud = std::max(cfg.proud_sigmas * sigma_m, cfg.min_proud_m);
     const double grow_proud = std::min(seed_proud, std::max(cfg.grow_sigmas * sigma_m, cfg.min_grow_m));
     const double edge = monitor ? cfg.lining_window_m : band_edge;

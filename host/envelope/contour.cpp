@@ -73,6 +73,7 @@ ContourFrame::ContourFrame(const Polygon& polygon, double offset_m) : v_(polygon
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector2d e = v_[(i + 1) % n] - v_[i];
     length_.push_back(e.norm());
+    inv_length2_.push_back(1.0 / (length_.back() * length_.back()));
     normal_.emplace_back(e.y() / length_.back(), -e.x() / length_.back());
   }
   double u = 0;
@@ -98,7 +99,7 @@ ContourFrame::Coordinates ContourFrame::at(const Eigen::Vector2d& p) const {
     const Eigen::Vector2d& a = v_[i];
     const Eigen::Vector2d& b = v_[(i + 1) % n];
     const Eigen::Vector2d ab = b - a, ap = p - a;
-    const double t = std::clamp(ap.dot(ab) / (length_[i] * length_[i]), 0.0, 1.0);
+    const double t = std::clamp(ap.dot(ab) * inv_length2_[i], 0.0, 1.0);
     const double d2 = (ap - t * ab).squaredNorm();
     if (d2 < best2) {
       best2 = d2;

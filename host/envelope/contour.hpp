@@ -38,6 +38,7 @@ class ContourFrame {
   Polygon v_;                            // counter-clockwise
   std::vector<Eigen::Vector2d> normal_;  // outward normal of edge i (v_[i] -> v_[i+1])
   std::vector<double> length_, fan_rad_, fan_start_u_, edge_start_u_;
+  std::vector<double> inv_length2_;  // 1 / length_^2: at() runs over every edge for each point it places
   double offset_m_;
   double perimeter_m_ = 0;
 };

@@ -65,6 +65,7 @@ Polygon convex_hull(std::vector<Eigen::Vector2d> pts) {
 struct SweptEnvelope::Grid {
   static constexpr int kCoarse = 8;  // fine steps per coarse cell
   double h = kGridStep_m;            // node spacing
+  double inv_h = 1.0 / kGridStep_m;  // its inverse (two lookups per point: no divisions)
   double y0, z0;
   int ny, nz;
   std::vector<float> distance;
@@ -95,14 +96,14 @@ struct SweptEnvelope::Grid {
   }
   // Lower bound of the node distances around the point (infinite off the grid).
   double coarse_bound(double y, double z) const {
-    const double fy = (y - y0) / h, fz = (z - z0) / h;
+    const double fy = (y - y0) * inv_h, fz = (z - z0) * inv_h;
     if (!(fy >= 0 && fz >= 0 && fy < ny - 1 && fz < nz - 1)) return INFINITY;
     const int ci = static_cast<int>(fy) / kCoarse, cj = static_cast<int>(fz) / kCoarse;
     return coarse_min[static_cast<size_t>(cj) * static_cast<size_t>(cy) + static_cast<size_t>(ci)];
   }
 
   bool lookup(double y, double z, double* d, double* u_m, int* act) const {
-    const double fy = (y - y0) / h, fz = (z - z0) / h;
+    const double fy = (y - y0) * inv_h, fz = (z - z0) * inv_h;
     if (!(fy >= 0 && fz >= 0 && fy < ny - 1 && fz < nz - 1)) return false;
     const int i = static_cast<int>(fy), j = static_cast<int>(fz);
     const double ty = fy - i, tz = fz - j;
@@ -204,6 +205,7 @@ SweptEnvelope::SweptEnvelope(EnvelopeConfig config) : config_(std::move(config))
     corridor_grid_ = std::make_unique<Grid>();
     Grid& c = *corridor_grid_;
     c.h = kCorridorStep_m;
+    c.inv_h = 1.0 / kCorridorStep_m;
     c.y0 = corridor_lo_.x() - kCorridorMargin_m;
     c.z0 = corridor_lo_.y() - kCorridorMargin_m;
     c.ny = static_cast<int>(std::ceil((corridor_hi_.x() - corridor_lo_.x() + 2 * kCorridorMargin_m) / c.h)) + 2;
@@ -284,74 +286,106 @@ SweepCounters SweptEnvelope::sweep(std::span<const densify::DensePoint> map, con
                              static_cast<float>(ahead), static_cast<float>(t.y()), static_cast<float>(t.z()), static_cast<float>(d), 0.0f});
   };
 
-  for (size_t i = 0; i < map.size(); ++i) {
-    const Eigen::Vector3f& pf = map[i].xyz_m;
-    if (!pf.allFinite()) {
-      ++n.non_finite;
-      continue;
+  // Most of a map's points lie outside the zone's box: a first pass over a block of points tests that
+  // without branches (a point's fate is a coin toss in scan order, which costs mispredicted branches
+  // when tested one by one) and keeps the indices of the rest; NaNs fail these tests and are counted
+  // separately.
+  // In float, each bound 1 mm wider than the exact tests below, so that rounding never drops a point.
+  constexpr double kWiden = 1e-3;
+  const float fz_lo = static_cast<float>(z_lo - kWiden), fz_hi = static_cast<float>(z_hi + kWiden);
+  const float fy_lo = static_cast<float>(y_lo - kWiden), fy_hi = static_cast<float>(y_hi + kWiden);
+  const float half_kappa = static_cast<float>(0.5 * kappa);
+  const float ffront_lo = forward ? static_cast<float>(front_lo - slack_x - kWiden) : INFINITY;
+  const float ffront_hi = forward ? static_cast<float>(front_hi + slack_x + kWiden) : -INFINITY;
+  const float frear_lo = reverse ? static_cast<float>(rear_lo - slack_x - kWiden) : INFINITY;
+  const float frear_hi = reverse ? static_cast<float>(rear_hi + slack_x + kWiden) : -INFINITY;
+  constexpr size_t kBlock = 1024;
+  std::array<uint32_t, kBlock> kept;
+  std::array<ZonePoint, kBlock> found;
+  for (size_t b0 = 0; b0 < map.size(); b0 += kBlock) {
+    const size_t b1 = std::min(map.size(), b0 + kBlock);
+    size_t nk = 0;
+    for (size_t i = b0; i < b1; ++i) {
+      const Eigen::Vector3f& pf = map[i].xyz_m;
+      const float px = pf.x(), py = pf.y() - half_kappa * pf.x() * pf.x(), pz = pf.z();
+      const bool in = (pz >= fz_lo) & (pz <= fz_hi) & (py >= fy_lo) & (py <= fy_hi) &
+                      (((px > ffront_lo) & (px < ffront_hi)) | ((px > frear_lo) & (px < frear_hi)));
+      const bool bad = !std::isfinite(px + py + pz);
+      kept[nk] = static_cast<uint32_t>(i);
+      nk += in | bad;
     }
-    const double x = pf.x(), y = pf.y(), z = pf.z();
-    if (z < z_lo || z > z_hi) continue;
-    const bool maybe_front = forward && x > front_lo - slack_x && x < front_hi + slack_x;
-    const bool maybe_rear = reverse && x < rear_hi + slack_x && x > rear_lo - slack_x;
-    if (!maybe_front && !maybe_rear) continue;
-    const double y_path = y - 0.5 * kappa * x * x;  // lateral offset from the curving path, 2nd order
-    if (y_path < y_lo || y_path > y_hi) continue;
-    // On a curve a cheap look at the approximate cross-section position first: most points are far.
-    double d = 0, u = 0;
-    int act = -1;
-    if (use_grid && grid_->coarse_bound(y_path, z) - kGridError_m - slack_y > watch_m &&
-        (!corridor || corridor_grid_->coarse_bound(y_path, z) - kCorridorError_m - slack_y > config_.margin_m)) {
-      continue;
-    }
-
-    const Eigen::Vector3d t = kappa == 0.0 ? Eigen::Vector3d(x, y, z) : track_from_vehicle({x, y, z}, kappa);
-    int8_t dir = 0;
-    double ahead = 0;
-    if (forward && t.x() >= front_lo && t.x() <= front_hi) {
-      dir = 1;
-      ahead = t.x() - config_.arm_front_x_m;
-    } else if (reverse && t.x() <= rear_hi && t.x() >= rear_lo) {
-      dir = -1;
-      ahead = config_.arm_rear_x_m - t.x();
-    } else {
-      continue;
-    }
-    ++n.ahead;
-    const Eigen::Vector2d yz(t.y(), t.z());
-    bool is_exact = false;
-    if (use_grid) {
-      if (!grid_->lookup(t.y(), t.z(), &d, &u, &act) || d - kGridError_m > watch_m) {  // beyond the grid: beyond watch
-        in_corridor(i, t, dir, ahead);
+    size_t nf = 0;  // of the block's points, those in the zone so far (found), appended to out at its end
+    for (size_t k = 0; k < nk; ++k) {
+      const size_t i = kept[k];
+      const Eigen::Vector3f& pf = map[i].xyz_m;
+      if (!pf.allFinite()) {
+        ++n.non_finite;
         continue;
       }
-      if (d - kGridError_m < exact_below_m) {
+      const double x = pf.x(), y = pf.y(), z = pf.z();
+      if (z < z_lo || z > z_hi) continue;
+      const bool maybe_front = forward && x > front_lo - slack_x && x < front_hi + slack_x;
+      const bool maybe_rear = reverse && x < rear_hi + slack_x && x > rear_lo - slack_x;
+      if (!maybe_front && !maybe_rear) continue;
+      const double y_path = y - 0.5 * kappa * x * x;  // lateral offset from the curving path, 2nd order
+      if (y_path < y_lo || y_path > y_hi) continue;
+      // On a curve a cheap look at the approximate cross-section position first: most points are far.
+      double d = 0, u = 0;
+      int act = -1;
+      if (use_grid && grid_->coarse_bound(y_path, z) - kGridError_m - slack_y > watch_m &&
+          (!corridor || corridor_grid_->coarse_bound(y_path, z) - kCorridorError_m - slack_y > config_.margin_m)) {
+        continue;
+      }
+
+      const Eigen::Vector3d t = kappa == 0.0 ? Eigen::Vector3d(x, y, z) : track_from_vehicle({x, y, z}, kappa);
+      int8_t dir = 0;
+      double ahead = 0;
+      if (forward && t.x() >= front_lo && t.x() <= front_hi) {
+        dir = 1;
+        ahead = t.x() - config_.arm_front_x_m;
+      } else if (reverse && t.x() <= rear_hi && t.x() >= rear_lo) {
+        dir = -1;
+        ahead = config_.arm_rear_x_m - t.x();
+      } else {
+        continue;
+      }
+      ++n.ahead;
+      const Eigen::Vector2d yz(t.y(), t.z());
+      bool is_exact = false;
+      if (use_grid) {
+        if (!grid_->lookup(t.y(), t.z(), &d, &u, &act) || d - kGridError_m > watch_m) {  // beyond the grid: beyond watch
+          in_corridor(i, t, dir, ahead);
+          continue;
+        }
+        if (d - kGridError_m < exact_below_m) {
+          const Exact e = exact(yz);
+          d = e.distance_m;
+          u = e.u_m;
+          act = e.contour;
+          is_exact = true;
+        }
+      } else {
+        if (box_distance(lo_, hi_, yz) > watch_m) {
+          in_corridor(i, t, dir, ahead);
+          continue;
+        }
         const Exact e = exact(yz);
         d = e.distance_m;
         u = e.u_m;
         act = e.contour;
         is_exact = true;
       }
-    } else {
-      if (box_distance(lo_, hi_, yz) > watch_m) {
+      if (d > watch_m) {
         in_corridor(i, t, dir, ahead);
         continue;
       }
-      const Exact e = exact(yz);
-      d = e.distance_m;
-      u = e.u_m;
-      act = e.contour;
-      is_exact = true;
+      ++n.watched;
+      n.exact += is_exact;
+      found[nf++] = {static_cast<uint32_t>(i), dir, static_cast<int8_t>(act), map[i].frame_slot, is_exact,
+                     static_cast<float>(t.x()), static_cast<float>(ahead), static_cast<float>(t.y()), static_cast<float>(t.z()),
+                     static_cast<float>(d), static_cast<float>(u)};
     }
-    if (d > watch_m) {
-      in_corridor(i, t, dir, ahead);
-      continue;
-    }
-    ++n.watched;
-    n.exact += is_exact;
-    out.push_back({static_cast<uint32_t>(i), dir, static_cast<int8_t>(act), map[i].frame_slot, is_exact,
-                   static_cast<float>(t.x()), static_cast<float>(ahead), static_cast<float>(t.y()), static_cast<float>(t.z()),
-                   static_cast<float>(d), static_cast<float>(u)});
+    out.insert(out.end(), found.begin(), found.begin() + static_cast<long>(nf));
   }
   return n;
 }
