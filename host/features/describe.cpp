@@ -135,7 +135,10 @@ int8_t classify(const Obstacle& o, double along_m, double across_m, double slope
                 bool intrusion_only, const FeatureConfig& c) {
   // The lining itself (not proud of the local lining model) reaching into the envelope, however little
   // of it a cluster holds: far ahead a change of cross-section is seen as a scatter of small patches.
-  if (intrusion_only && proud_median_m < c.lining_like_m) return tg::obstacle::CLASS_CROSS_SECTION_CHANGE;
+  // Not beside the arm's mast (actuator 0): the lining is a metre and more from it, no change of
+  // cross-section comes that near without meeting the antennas first, and the filter's "lining" there
+  // is whatever is there (the anchor's wires were reported as cross-section changes).
+  if (intrusion_only && proud_median_m < c.lining_like_m && o.actuator != 0) return tg::obstacle::CLASS_CROSS_SECTION_CHANGE;
   if (along_m >= c.long_m && along_m >= c.elongation * across_m && across_m <= c.thin_m) {
     return std::abs(slope) > c.slope ? tg::obstacle::CLASS_ANCHOR_SECTION : tg::obstacle::CLASS_CABLE;
   }
@@ -159,6 +162,9 @@ FeatureConfig parse_feature_config(config::Node& n) {
   c.lining_like_m = n.number("lining_like_m", {0, 0.5, "m"}, c.lining_like_m);
   c.flat_spread = n.number("flat_spread", {0, 10}, c.flat_spread);
   c.front_quantile = n.number("front_quantile", {0, 0.5}, c.front_quantile);
+  c.chain_gap_m = n.number("chain_gap_m", {0, 5, "m"}, c.chain_gap_m);
+  c.chain_offset_m = n.number("chain_offset_m", {0, 0.5, "m"}, c.chain_offset_m);
+  c.chain_turn = n.number("chain_turn", {0, 2, "m/m"}, c.chain_turn);
   n.finish();
   return c;
 }
@@ -298,6 +304,113 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
     out.push_back(std::move(o));
   }
   return out;
+}
+
+namespace {
+
+// The gap along the track between two obstacles' spans (0 when they overlap).
+double gap_along_m(const Obstacle& a, const Obstacle& b) {
+  return std::max({0.0, b.chainage_near_m - a.chainage_far_m, a.chainage_near_m - b.chainage_far_m});
+}
+
+// Groups (connected components) of the obstacles `member` accepts, joined pairwise where `linked`
+// says: each obstacle's group (an index; its own for those not accepted).
+template <class Member, class Linked>
+std::vector<size_t> group_of(const std::vector<Obstacle>& obs, Member member, Linked linked) {
+  const size_t n = obs.size();
+  std::vector<size_t> parent(n);
+  for (size_t k = 0; k < n; ++k) parent[k] = k;
+  auto root = [&](size_t k) {
+    while (parent[k] != k) k = parent[k] = parent[parent[k]];
+    return k;
+  };
+  for (size_t a = 0; a < n; ++a) {
+    if (!member(obs[a])) continue;
+    for (size_t b = a + 1; b < n; ++b) {
+      if (member(obs[b]) && obs[a].direction == obs[b].direction && linked(obs[a], obs[b])) parent[root(a)] = root(b);
+    }
+  }
+  for (size_t k = 0; k < n; ++k) parent[k] = root(k);
+  return parent;
+}
+
+// A catenary frame far ahead: a few fragments of its tubes and plates, each alone a "raised object",
+// side by side at one chainage across the section. Fragments at least kFrameWide_m wide (not cables,
+// not the lining, not bolts) whose spans along the track overlap (within kFrameGap_m) and that lie
+// within kFrameLink_m of one another across the section join; a group spread over more than
+// kFrameSpread_m of the section is a frame.
+constexpr double kFrameGap_m = 0.15, kFrameLink_m = 1.2, kFrameSpread_m = 0.5, kFrameWide_m = 0.03;
+
+void classify_frames(std::vector<Obstacle>& obs) {
+  auto part = [](const Obstacle& o) {
+    return (o.obstacle_class == tg::obstacle::CLASS_RAISED_OBJECT || o.obstacle_class == tg::obstacle::CLASS_CATENARY_FRAME) &&
+           o.box.extent_m[1] >= kFrameWide_m;
+  };
+  const auto group = group_of(obs, part, [](const Obstacle& a, const Obstacle& b) {
+    return gap_along_m(a, b) <= kFrameGap_m && std::hypot(a.lateral_m - b.lateral_m, a.vertical_m - b.vertical_m) <= kFrameLink_m;
+  });
+  std::vector<Eigen::Vector4d> box(obs.size(), Eigen::Vector4d(INFINITY, INFINITY, -INFINITY, -INFINITY));  // y, z lo; y, z hi
+  for (size_t k = 0; k < obs.size(); ++k) {
+    if (!part(obs[k])) continue;
+    auto& b = box[group[k]];
+    b = Eigen::Vector4d(std::min(b[0], obs[k].lateral_m), std::min(b[1], obs[k].vertical_m), std::max(b[2], obs[k].lateral_m),
+                        std::max(b[3], obs[k].vertical_m));
+  }
+  for (size_t k = 0; k < obs.size(); ++k) {
+    const auto& b = box[group[k]];
+    if (part(obs[k]) && std::hypot(b[2] - b[0], b[3] - b[1]) > kFrameSpread_m) obs[k].obstacle_class = tg::obstacle::CLASS_CATENARY_FRAME;
+  }
+}
+
+}  // namespace
+
+void classify_chains(std::vector<Obstacle>& obs, const FeatureConfig& cfg) {
+  if (obs.size() < 2) return;
+  if (cfg.chain_gap_m > 0) {
+    auto thin = [&](const Obstacle& o) {
+      return o.obstacle_class != tg::obstacle::CLASS_CROSS_SECTION_CHANGE && o.box.extent_m[1] <= cfg.thin_m;
+    };
+    const auto group = group_of(obs, thin, [&](const Obstacle& a, const Obstacle& b) {
+      const double gap = gap_along_m(a, b);
+      const double offset = std::hypot(a.lateral_m - b.lateral_m, a.vertical_m - b.vertical_m);
+      return gap <= cfg.chain_gap_m &&
+             offset <= cfg.chain_offset_m + cfg.chain_turn * std::max(gap, std::abs(a.chainage_m - b.chainage_m));
+    });
+    // Per chain: its span, and least-squares slopes along it. Beside the lining the fragments' height
+    // above it tells a wire that leaves it; beside the mast the filter's "lining" is the wire itself,
+    // and the chain's course across the section tells instead.
+    struct Chain {
+      int members = 0, beside_mast = 0;
+      double lo = INFINITY, hi = -INFINITY, s = 0, s2 = 0, h = 0, sh = 0, y = 0, sy = 0, z = 0, sz = 0;
+    };
+    std::vector<Chain> chain(obs.size());
+    for (size_t k = 0; k < obs.size(); ++k) {
+      if (!thin(obs[k])) continue;
+      const Obstacle& o = obs[k];
+      Chain& c = chain[group[k]];
+      ++c.members;
+      c.beside_mast += o.actuator == 0;
+      c.lo = std::min(c.lo, o.chainage_near_m);
+      c.hi = std::max(c.hi, o.chainage_far_m);
+      c.s += o.chainage_m;
+      c.s2 += o.chainage_m * o.chainage_m;
+      c.h += o.height_m;
+      c.sh += o.chainage_m * o.height_m;
+      c.y += o.lateral_m;
+      c.sy += o.chainage_m * o.lateral_m;
+      c.z += o.vertical_m;
+      c.sz += o.chainage_m * o.vertical_m;
+    }
+    for (size_t k = 0; k < obs.size(); ++k) {
+      const Chain& c = chain[group[k]];
+      if (!thin(obs[k]) || c.members < 2 || c.hi - c.lo < cfg.long_m) continue;
+      const double m = c.members, var = c.s2 / m - (c.s / m) * (c.s / m);
+      auto slope_of = [&](double sum, double sum_s) { return var > 1e-6 ? (sum_s / m - (c.s / m) * (sum / m)) / var : 0.0; };
+      const double slope = 2 * c.beside_mast > c.members ? std::hypot(slope_of(c.y, c.sy), slope_of(c.z, c.sz)) : slope_of(c.h, c.sh);
+      obs[k].obstacle_class = std::abs(slope) > cfg.slope ? tg::obstacle::CLASS_ANCHOR_SECTION : tg::obstacle::CLASS_CABLE;
+    }
+  }
+  classify_frames(obs);
 }
 
 }  // namespace tg::features

@@ -8,6 +8,8 @@
 //   cross-section change the lining itself (not proud of the local lining model) reaching into the envelope
 //   catenary frame      larger than a bracket (> compact_max_m), not long along the track
 //   raised object       compact, standing out of the lining (bolt, bracket, plate)
+// and then from context (classify_chains): fragments in a row along the track make a cable or an anchor
+// section, wide fragments side by side across the section a catenary frame.
 // Pure.
 #pragma once
 
@@ -37,6 +39,9 @@ struct FeatureConfig {
   double lining_like_m = 0.015;       // a cluster whose median stands less than this out of the lining is the lining
   double flat_spread = 1.5;           // clearances spread (robust sigma) within this many noise sigmas: one surface
   double front_quantile = 0.1;        // a compact object's face: this quantile of its points' distance ahead (describe.cpp)
+  double chain_gap_m = 0.6;           // fragments of one cable: at most this far apart along the track (classify_chains) ...
+  double chain_offset_m = 0.04;       // ... and this near in the cross-section ...
+  double chain_turn = 0.25;           // ... plus this much per metre of gap (an anchor wire rises)
 };
 
 FeatureConfig parse_feature_config(config::Node& node);
@@ -52,5 +57,16 @@ struct Context {
 
 // One obstacle per cluster, in cluster order.
 std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context& context, const FeatureConfig& config);
+
+// A cable or a wire far ahead is seen as a row of short fragments (a few points each, 0.1-0.4 m
+// long), each of which alone looks like a bolt or a frame part. Thin fragments (across <= thin_m) that
+// follow one another along the track (gaps <= chain_gap_m) at the same place in the cross-section
+// (within chain_offset_m + chain_turn x the gap) form a chain; a chain at least long_m long is a cable,
+// or an anchor section when its height above the lining changes by more than `slope` per metre, and
+// each fragment takes that class (chain_gap_m 0: never). A catenary frame far ahead is a few wide
+// fragments side by side across the section at one chainage, each alone like a bracket: a group of
+// them spread over more than 0.5 m of the section is a frame. Only the class changes: what the
+// decision uses (clearances, profiles, spans) stays as each fragment's own.
+void classify_chains(std::vector<Obstacle>& obstacles, const FeatureConfig& config);
 
 }  // namespace tg::features

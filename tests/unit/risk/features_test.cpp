@@ -7,6 +7,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <tg/obstacle.hpp>
+
+#include "host/features/describe.hpp"
 #include "host/pipeline/detect.hpp"
 #include "tests/unit/risk/synthetic_tunnel.hpp"
 
@@ -117,6 +120,70 @@ TEST(Position, WideBracketIsReportedAtItsMiddleAlongTheTrackNotAtItsFace) {
   EXPECT_NEAR(o.centroid_m.z(), lining_z - 0.5 * h, 0.02) << o.centroid_m.transpose();
   // Height x width x thickness of what is inside the tunnel (first order in the tilt: 0.1 x 0.15 x 0.14).
   EXPECT_NEAR(o.volume_m3 / (along * across * h), 1.0, 0.15) << o.volume_m3;
+}
+
+// The generated message's constants are declared, not defined: copies, for EXPECT_EQ's references.
+constexpr int8_t kRaised = tg::obstacle::CLASS_RAISED_OBJECT, kCable = tg::obstacle::CLASS_CABLE,
+                 kAnchor = tg::obstacle::CLASS_ANCHOR_SECTION, kFrame = tg::obstacle::CLASS_CATENARY_FRAME;
+
+// A fragment as describe() gives it: class from its own geometry (a raised object), its span along the
+// track, its place in the cross-section, its width across and its height out of the lining.
+Obstacle fragment(double near_m, double length_m, double y_m, double z_m, double across_m, double height_m, int actuator = 2) {
+  Obstacle o;
+  o.obstacle_class = tg::obstacle::CLASS_RAISED_OBJECT;
+  o.actuator = actuator;
+  o.points = 4;
+  o.chainage_near_m = near_m;
+  o.chainage_far_m = near_m + length_m;
+  o.chainage_m = near_m + 0.5 * length_m;
+  o.lateral_m = y_m;
+  o.vertical_m = z_m;
+  o.box.extent_m = Eigen::Vector3d(length_m, across_m, 0.005);
+  o.height_m = height_m;
+  return o;
+}
+
+TEST(Class, ACableSeenAsARowOfShortFragmentsIsACable) {
+  std::vector<Obstacle> obs;
+  for (int k = 0; k < 6; ++k) obs.push_back(fragment(120.0 + 0.45 * k, 0.15, 0.40, 7.70, 0.02, 0.05));
+  obs.push_back(fragment(121.0, 0.05, -1.20, 7.40, 0.01, 0.08));  // a bolt elsewhere in the section
+  classify_chains(obs, FeatureConfig{});
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(obs[static_cast<size_t>(k)].obstacle_class, kCable) << k;
+  EXPECT_EQ(obs[6].obstacle_class, kRaised);
+}
+
+TEST(Class, AWireLeavingTheLiningIsAnAnchorSectionBesideTheLiningAndBesideTheMast) {
+  // Beside an antenna its height above the lining rises 0.1 m per metre; beside the mast (where the
+  // filter's lining is the wire itself) its course across the section does.
+  std::vector<Obstacle> lining_side, mast_side;
+  for (int k = 0; k < 6; ++k) {
+    lining_side.push_back(fragment(120.0 + 0.45 * k, 0.15, 0.40, 7.70 - 0.045 * k, 0.02, 0.05 + 0.045 * k));
+    mast_side.push_back(fragment(120.0 + 0.45 * k, 0.15, 0.96 + 0.045 * k, 5.97 + 0.045 * k, 0.02, 0.0, 0));
+  }
+  classify_chains(lining_side, FeatureConfig{});
+  classify_chains(mast_side, FeatureConfig{});
+  for (const auto& o : lining_side) EXPECT_EQ(o.obstacle_class, kAnchor);
+  for (const auto& o : mast_side) EXPECT_EQ(o.obstacle_class, kAnchor);
+}
+
+TEST(Class, BoltsInARowOrInARingStayRaisedObjects) {
+  // Two bolts 0.5 m apart along the track (a chain shorter than a cable's 0.8 m), and a ring of bolts
+  // a metre apart around the arch at one chainage (too thin to be a frame's parts).
+  std::vector<Obstacle> obs{fragment(120.0, 0.03, 0.40, 7.70, 0.015, 0.10), fragment(120.5, 0.03, 0.40, 7.70, 0.015, 0.10)};
+  for (int k = 0; k < 4; ++k) obs.push_back(fragment(130.0, 0.03, -1.5 + 1.0 * k, 7.3 + 0.2 * k, 0.015, 0.08));
+  classify_chains(obs, FeatureConfig{});
+  for (const auto& o : obs) EXPECT_EQ(o.obstacle_class, kRaised);
+}
+
+TEST(Class, PartsOfACatenaryFrameSideBySideAcrossTheSectionAreAFrame) {
+  // Far ahead a frame is a few fragments of its tubes and plates, each alone like a bracket, at one
+  // chainage a metre apart across the section; a bracket 3 m further on stays a bracket.
+  std::vector<Obstacle> obs;
+  for (int k = 0; k < 3; ++k) obs.push_back(fragment(140.0 + 0.02 * k, 0.12, -0.7 + 0.9 * k, 7.8 - 0.1 * k, 0.06, 0.12));
+  obs.push_back(fragment(143.0, 0.10, 0.30, 7.70, 0.06, 0.12));
+  classify_chains(obs, FeatureConfig{});
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(obs[static_cast<size_t>(k)].obstacle_class, kFrame) << k;
+  EXPECT_EQ(obs[3].obstacle_class, kRaised);
 }
 
 }  // namespace
