@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <tg/obstacle.hpp>
 
@@ -76,19 +77,27 @@ TEST(Volume, BoxIsNotRound) {
   EXPECT_NEAR(v.volume_m3 / size.prod(), 1.0, 0.05);
 }
 
-TEST(Position, TallBracketIsReportedAtItsVolumesCentreNotAtItsPointsMean) {
-  // A bracket 40 x 40 mm, 150 mm out of the lining above antenna 2 (lining at (0.0, 7.891)), 6 m ahead:
-  // the heads below see its inward face and its front, the band watches it from 20 mm above the
-  // lining: the points' mean sits centimetres inwards of its centre.
+// The obstacle of most points that the whole chain finds in the synthetic tunnel with one box in it
+// (the demo envelope, train at chainage 100 m going +x).
+std::optional<Obstacle> largest_obstacle(const risk_test::Box& box) {
   risk_test::SceneConfig scene;
-  const double lining_z = 7.891, x0 = 6.75, h = 0.150;
-  scene.boxes.push_back({{x0, -0.02, lining_z - h}, {x0 + 0.04, 0.02, lining_z + 0.02}});
+  scene.boxes.push_back(box);
   envelope::SweptEnvelope env(risk_test::demo_envelope());
   const auto map = risk_test::make_dense_map(scene);
   pipeline::DetectionWorkspace ws;
   const auto d = pipeline::detect_obstacles(map, env, {1, 0.0}, 100.0, pipeline::DetectionConfig{}, ws);
-  ASSERT_GE(d.obstacles.size(), 1u);
-  const auto& o = *std::max_element(d.obstacles.begin(), d.obstacles.end(), [](const auto& a, const auto& b) { return a.points < b.points; });
+  if (d.obstacles.empty()) return std::nullopt;
+  return *std::max_element(d.obstacles.begin(), d.obstacles.end(), [](const auto& a, const auto& b) { return a.points < b.points; });
+}
+
+TEST(Position, TallBracketIsReportedAtItsVolumesCentreNotAtItsPointsMean) {
+  // A bracket 40 x 40 mm, 150 mm out of the lining above antenna 2 (lining at (0.0, 7.891)), 6 m ahead:
+  // the heads below see its inward face and its front, the band watches it from 20 mm above the
+  // lining: the points' mean sits centimetres inwards of its centre.
+  const double lining_z = 7.891, x0 = 6.75, h = 0.150;
+  const auto found = largest_obstacle({{x0, -0.02, lining_z - h}, {x0 + 0.04, 0.02, lining_z + 0.02}});
+  ASSERT_TRUE(found);
+  const Obstacle& o = *found;
   EXPECT_EQ(o.obstacle_class, 1);  // raised object
   // Its centre: half way out of the lining (which is tilted 23 degrees here, so the inside part's
   // centre lies a few millimetres off the box's), in the middle of its 40 mm along the track.
@@ -104,15 +113,10 @@ TEST(Position, WideBracketIsReportedAtItsMiddleAlongTheTrackNotAtItsFace) {
   // A bracket 100 mm along the track, 150 mm across, 140 mm out of the lining above antenna 2, 6 m
   // ahead: its echoes are pure, from its face (most) and its top; the points' mean sits at the face's
   // side of its centre, 2-3 cm before it, and a square footprint would take it 150 mm thick (+50 % volume).
-  risk_test::SceneConfig scene;
   const double lining_z = 7.891, x0 = 6.75, along = 0.10, across = 0.15, h = 0.14;
-  scene.boxes.push_back({{x0, -0.5 * across, lining_z - h}, {x0 + along, 0.5 * across, lining_z + 0.02}});
-  envelope::SweptEnvelope env(risk_test::demo_envelope());
-  const auto map = risk_test::make_dense_map(scene);
-  pipeline::DetectionWorkspace ws;
-  const auto d = pipeline::detect_obstacles(map, env, {1, 0.0}, 100.0, pipeline::DetectionConfig{}, ws);
-  ASSERT_GE(d.obstacles.size(), 1u);
-  const auto& o = *std::max_element(d.obstacles.begin(), d.obstacles.end(), [](const auto& a, const auto& b) { return a.points < b.points; });
+  const auto found = largest_obstacle({{x0, -0.5 * across, lining_z - h}, {x0 + along, 0.5 * across, lining_z + 0.02}});
+  ASSERT_TRUE(found);
+  const Obstacle& o = *found;
   EXPECT_EQ(o.obstacle_class, 1);  // raised object
   EXPECT_NEAR(o.chainage_m, 100 + x0 + 0.5 * along, 0.01);
   // Half way out of the lining, to 2 cm: the lining is tilted 23 degrees across it, so its top stands
