@@ -162,6 +162,7 @@ FeatureConfig parse_feature_config(config::Node& n) {
   c.lining_like_m = n.number("lining_like_m", {0, 0.5, "m"}, c.lining_like_m);
   c.flat_spread = n.number("flat_spread", {0, 10}, c.flat_spread);
   c.front_quantile = n.number("front_quantile", {0, 0.5}, c.front_quantile);
+  c.shadow_reach_m = n.number("shadow_reach_m", {0, 2, "m"}, c.shadow_reach_m);
   c.chain_gap_m = n.number("chain_gap_m", {0, 5, "m"}, c.chain_gap_m);
   c.chain_offset_m = n.number("chain_offset_m", {0, 0.5, "m"}, c.chain_offset_m);
   c.chain_turn = n.number("chain_turn", {0, 2, "m/m"}, c.chain_turn);
@@ -411,6 +412,58 @@ void classify_chains(std::vector<Obstacle>& obs, const FeatureConfig& cfg) {
     }
   }
   classify_frames(obs);
+}
+
+void absorb_blend_shadows(std::vector<Obstacle>& obs, double reach_m) {
+  constexpr double kShadowOverlap_m = 0.02;  // a shadow begins where its object ends, give or take
+  if (reach_m <= 0 || obs.size() < 2) return;
+  std::vector<bool> gone(obs.size(), false);
+  // Objects in order of size, so that a shadow joins the largest that casts it.
+  std::vector<size_t> order(obs.size());
+  for (size_t k = 0; k < obs.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return obs[a].points > obs[b].points; });
+  for (size_t pi : order) {
+    if (gone[pi]) continue;
+    Obstacle& p = obs[pi];
+    // Only behind compact objects: a frame's or the lining's small neighbours are as likely parts of
+    // them.
+    if (p.obstacle_class != tg::obstacle::CLASS_RAISED_OBJECT) continue;
+    const double dir = p.direction;
+    const double p_far = dir * (dir > 0 ? p.chainage_far_m : p.chainage_near_m);
+    for (size_t si = 0; si < obs.size(); ++si) {
+      if (si == pi || gone[si]) continue;
+      const Obstacle& s = obs[si];
+      // Nearer the lining than the object, so no nearer the envelope either: absorbing it never
+      // lowers the object's clearance.
+      if (s.direction != p.direction || s.actuator != p.actuator || s.points > p.points ||
+          s.obstacle_class != tg::obstacle::CLASS_RAISED_OBJECT || s.clearance_m < p.clearance_m) {
+        continue;
+      }
+      const double s_near = dir * (dir > 0 ? s.chainage_near_m : s.chainage_far_m);
+      if (s_near < p_far - kShadowOverlap_m || s_near - p_far > reach_m) continue;
+      if (s.height_m > p.height_m + 0.01) continue;
+      if (std::hypot(s.lateral_m - p.lateral_m, s.vertical_m - p.vertical_m) > p.height_m + 0.05) continue;
+      p.clearance_m = std::min(p.clearance_m, s.clearance_m);
+      p.clearance_now_m = std::min(p.clearance_now_m, s.clearance_now_m);
+      p.profile_yz_m.insert(p.profile_yz_m.end(), s.profile_yz_m.begin(), s.profile_yz_m.end());
+      p.points += s.points;
+      p.min_m = p.min_m.cwiseMin(s.min_m);
+      p.max_m = p.max_m.cwiseMax(s.max_m);
+      p.chainage_near_m = std::min(p.chainage_near_m, s.chainage_near_m);
+      p.chainage_far_m = std::max(p.chainage_far_m, s.chainage_far_m);
+      p.distance_ahead_m = std::min(p.distance_ahead_m, s.distance_ahead_m);
+      gone[si] = true;
+    }
+  }
+  size_t w = 0;
+  for (size_t k = 0; k < obs.size(); ++k) {
+    if (gone[k]) continue;
+    // Not onto itself: a vector moved onto itself is left empty (every profile was lost that way once,
+    // and the decision planned without them).
+    if (w != k) obs[w] = std::move(obs[k]);
+    ++w;
+  }
+  obs.resize(w);
 }
 
 }  // namespace tg::features

@@ -39,6 +39,7 @@ struct FeatureConfig {
   double lining_like_m = 0.015;       // a cluster whose median stands less than this out of the lining is the lining
   double flat_spread = 1.5;           // clearances spread (robust sigma) within this many noise sigmas: one surface
   double front_quantile = 0.1;        // a compact object's face: this quantile of its points' distance ahead (describe.cpp)
+  double shadow_reach_m = 0.4;        // blended returns beyond a raised object are its own up to this far (absorb_blend_shadows)
   double chain_gap_m = 0.6;           // fragments of one cable: at most this far apart along the track (classify_chains) ...
   double chain_offset_m = 0.04;       // ... and this near in the cross-section ...
   double chain_turn = 0.25;           // ... plus this much per metre of gap (an anchor wire rises)
@@ -68,5 +69,17 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
 // them spread over more than 0.5 m of the section is a frame. Only the class changes: what the
 // decision uses (clearances, profiles, spans) stays as each fragment's own.
 void classify_chains(std::vector<Obstacle>& obstacles, const FeatureConfig& config);
+// The beams meet the lining at a grazing angle, and the part of a beam's footprint that misses an
+// object lands on the lining tens of centimetres behind it: returns blending the two lie on the beam
+// between them, beyond the object and nearer the lining than its top. A few of them make a small
+// cluster of their own 0.1-0.4 m beyond it, which was reported as an obstacle of its own, up to 27 cm
+// from any real one. Such a shadow is absorbed by the raised object that casts it: its profile
+// points, points and span go to the object, whose position, size and class stay its own, so the
+// decision plans against every point it had before, and the operator sees one obstacle. A shadow: a
+// raised object with fewer points, beside the same actuator, no nearer the envelope (so the object's
+// clearance stands), no higher than its top (+ 1 cm), in its cross-section position (within its
+// height + 5 cm), beginning where it ends and at most shadow_reach_m beyond (along the direction of
+// travel; 0: never). In place, order kept.
+void absorb_blend_shadows(std::vector<Obstacle>& obstacles, double shadow_reach_m);
 
 }  // namespace tg::features

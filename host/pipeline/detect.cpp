@@ -45,6 +45,7 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
   // 4. Features of each cluster.
   features::Context ctx{map, ws.zone, d.filter.candidates, &env, chainage_m, path.curvature_per_m};
   d.obstacles = features::describe(clusters, ctx, cfg.features);
+  features::absorb_blend_shadows(d.obstacles, cfg.features.shadow_reach_m);
   features::classify_chains(d.obstacles, cfg.features);
   // 5. Blockers: clusters in the retraction corridors (noise-free by the same clustering).
   ws.cluster_points.clear();

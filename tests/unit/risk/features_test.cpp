@@ -190,5 +190,40 @@ TEST(Class, PartsOfACatenaryFrameSideBySideAcrossTheSectionAreAFrame) {
   EXPECT_EQ(obs[3].obstacle_class, kRaised);
 }
 
+TEST(Shadow, BlendedReturnsBeyondABoltJoinItAndEverythingElseStaysAsItWas) {
+  // A bolt 100 mm proud at 120.00-120.03 m; 0.2 m beyond it a cluster of its blends (nearer the lining,
+  // so less proud and further from the envelope); a second, taller bolt 0.3 m beyond; a cluster beyond
+  // that is nearer the envelope than the first bolt (a part of something, not a blend of the bolt).
+  auto with_profile = [](Obstacle o, double clearance_m, float y) {
+    o.clearance_m = o.clearance_now_m = clearance_m;
+    o.profile_yz_m = {Eigen::Vector2f(y, 7.7f), Eigen::Vector2f(y + 0.01f, 7.71f)};
+    return o;
+  };
+  std::vector<Obstacle> obs{with_profile(fragment(120.00, 0.03, 0.40, 7.70, 0.02, 0.10), -0.010, 0.40f),
+                            with_profile(fragment(120.20, 0.06, 0.41, 7.72, 0.02, 0.05), 0.030, 0.41f),
+                            with_profile(fragment(120.33, 0.03, 0.40, 7.70, 0.02, 0.15), -0.050, 0.42f),
+                            with_profile(fragment(120.20, 0.05, 0.40, 7.70, 0.02, 0.08), -0.020, 0.43f)};
+  obs[0].points = 20;
+  obs[1].points = obs[2].points = obs[3].points = 5;
+  absorb_blend_shadows(obs, FeatureConfig{}.shadow_reach_m);
+  ASSERT_EQ(obs.size(), 3u);
+  EXPECT_EQ(obs[0].points, 25);
+  EXPECT_NEAR(obs[0].chainage_far_m, 120.26, 1e-9);
+  EXPECT_NEAR(obs[0].clearance_m, -0.010, 1e-9);
+  EXPECT_NEAR(obs[0].lateral_m, 0.40, 1e-9);  // its own position
+  EXPECT_EQ(obs[0].profile_yz_m.size(), 4u);
+  // The taller bolt and the nearer part are what they were, profiles and all.
+  EXPECT_NEAR(obs[1].clearance_m, -0.050, 1e-9);
+  EXPECT_NEAR(obs[2].clearance_m, -0.020, 1e-9);
+  EXPECT_EQ(obs[1].profile_yz_m.size(), 2u);
+  EXPECT_EQ(obs[2].profile_yz_m.size(), 2u);
+  // shadow_reach_m 0: nothing joins.
+  std::vector<Obstacle> two{with_profile(fragment(120.00, 0.03, 0.40, 7.70, 0.02, 0.10), -0.010, 0.40f),
+                            with_profile(fragment(120.20, 0.06, 0.41, 7.72, 0.02, 0.05), 0.030, 0.41f)};
+  two[0].points = 20;
+  absorb_blend_shadows(two, 0.0);
+  EXPECT_EQ(two.size(), 2u);
+}
+
 }  // namespace
 }  // namespace tg::features
