@@ -74,22 +74,23 @@ class Cells {
     const auto k = static_cast<size_t>(a);
     return std::clamp(static_cast<int>(u_m * u_scale_[k]), 0, u_bins_[k] - 1);
   }
-  // -1 when outside (an s bin beyond the ends).
+  // A neighbour's cell: u wraps round the contour; -1 when outside (an s bin beyond the ends).
   long index(int dir, int a, int sb, int ub) const {
     if (sb < 0 || sb >= s_bins_) return -1;
     const int nu = u_bins_[static_cast<size_t>(a)];
-    ub = ((ub % nu) + nu) % nu;
-    return ((static_cast<long>(dir > 0 ? 0 : 1) * actuators_ + a) * s_bins_ + sb) * max_u_ + ub;
+    return cell(dir, a, sb, ((ub % nu) + nu) % nu);
   }
   // The point's own cell: its bins are in range, so no wrapping (an integer division, per point).
-  long index_of(const envelope::ZonePoint& z) const {
-    return ((static_cast<long>(z.direction > 0 ? 0 : 1) * actuators_ + z.contour) * s_bins_ + s_bin(z.ahead_m)) * max_u_ +
-           u_bin(z.contour, z.u_m);
-  }
+  long index_of(const envelope::ZonePoint& z) const { return cell(z.direction, z.contour, s_bin(z.ahead_m), u_bin(z.contour, z.u_m)); }
   double perimeter(int a) const { return perimeter_[static_cast<size_t>(a)]; }
   int u_bins(int a) const { return u_bins_[static_cast<size_t>(a)]; }
 
  private:
+  // Bins in range.
+  long cell(int dir, int a, int sb, int ub) const {
+    return ((static_cast<long>(dir > 0 ? 0 : 1) * actuators_ + a) * s_bins_ + sb) * max_u_ + ub;
+  }
+
   const FilterConfig& cfg_;
   int actuators_ = 0, s_bins_ = 0, max_u_ = 0;
   double near_m_ = 0;

@@ -26,6 +26,12 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// Least-squares slope of y along x from the sums of n samples (x, y): 0 when x hardly varies.
+double slope_of(double n, double sum_x, double sum_x2, double sum_y, double sum_xy) {
+  const double var_x = sum_x2 / n - (sum_x / n) * (sum_x / n);
+  return var_x > 1e-6 ? (sum_xy / n - (sum_x / n) * (sum_y / n)) / var_x : 0.0;
+}
+
 double quantile(std::vector<double> v, double q) {
   const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
   std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
@@ -87,17 +93,15 @@ CompactShape compact_shape(const std::vector<double>& ahead_m, const std::vector
     double inner_sum = 0, outer_sum = 0;
     size_t inner_n = 0, outer_n = 0;
     for (size_t k = 0; k < ahead_m.size(); ++k) {
-      const bool on_top = proud_m[k] >= height_m - top_band;
-      (on_top ? top : face).push_back(ahead_m[k]);
-      if (on_top) {
+      if (proud_m[k] >= height_m - top_band) {
+        top.push_back(ahead_m[k]);
         top_proud.push_back(proud_m[k]);
-      } else if (std::abs(across_m[k] - middle_m) < 0.25 * width_m) {
-        inner_sum += ahead_m[k];
-        ++inner_n;
-      } else {
-        outer_sum += ahead_m[k];
-        ++outer_n;
+        continue;
       }
+      face.push_back(ahead_m[k]);
+      const bool inner = std::abs(across_m[k] - middle_m) < 0.25 * width_m;
+      (inner ? inner_sum : outer_sum) += ahead_m[k];
+      ++(inner ? inner_n : outer_n);
     }
     constexpr size_t kMinSide = 4;
     if (top.size() < kMinSide || face.size() < kMinSide) return {0.0, 0.5 * height_m - mean_proud, height_m, width_m, width_m, {}};
@@ -270,8 +274,7 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
 
     const double along = s_hi - s_lo;
     const double across = o.box.extent_m[1];
-    const double var_s = sum_s2 / n - (sum_s / n) * (sum_s / n);
-    const double slope = var_s > 1e-6 ? (sum_sh / n - (sum_s / n) * (sum_h / n)) / var_s : 0.0;
+    const double slope = slope_of(n, sum_s, sum_s2, sum_h, sum_sh);
     o.obstacle_class = classify(o, along, across, slope, proud_median, intrusion_only, cfg);
     // A compact object stands on the lining beside the antennas; beside the arm's mast (actuator 0,
     // a metre and more from the lining) the "lining" of the filter's cells is whatever surface is
@@ -405,9 +408,10 @@ void classify_chains(std::vector<Obstacle>& obs, const FeatureConfig& cfg) {
     for (size_t k = 0; k < obs.size(); ++k) {
       const Chain& c = chain[group[k]];
       if (!thin(obs[k]) || c.members < 2 || c.hi - c.lo < cfg.long_m) continue;
-      const double m = c.members, var = c.s2 / m - (c.s / m) * (c.s / m);
-      auto slope_of = [&](double sum, double sum_s) { return var > 1e-6 ? (sum_s / m - (c.s / m) * (sum / m)) / var : 0.0; };
-      const double slope = 2 * c.beside_mast > c.members ? std::hypot(slope_of(c.y, c.sy), slope_of(c.z, c.sz)) : slope_of(c.h, c.sh);
+      const double m = c.members;
+      const double slope = 2 * c.beside_mast > c.members
+                               ? std::hypot(slope_of(m, c.s, c.s2, c.y, c.sy), slope_of(m, c.s, c.s2, c.z, c.sz))
+                               : slope_of(m, c.s, c.s2, c.h, c.sh);
       obs[k].obstacle_class = std::abs(slope) > cfg.slope ? tg::obstacle::CLASS_ANCHOR_SECTION : tg::obstacle::CLASS_CABLE;
     }
   }
@@ -443,8 +447,7 @@ void absorb_blend_shadows(std::vector<Obstacle>& obs, double reach_m) {
       if (s_near < p_far - kShadowOverlap_m || s_near - p_far > reach_m) continue;
       if (s.height_m > p.height_m + 0.01) continue;
       if (std::hypot(s.lateral_m - p.lateral_m, s.vertical_m - p.vertical_m) > p.height_m + 0.05) continue;
-      p.clearance_m = std::min(p.clearance_m, s.clearance_m);
-      p.clearance_now_m = std::min(p.clearance_now_m, s.clearance_now_m);
+      p.clearance_now_m = std::min(p.clearance_now_m, s.clearance_now_m);  // clearance_m: the object's, the nearer
       p.profile_yz_m.insert(p.profile_yz_m.end(), s.profile_yz_m.begin(), s.profile_yz_m.end());
       p.points += s.points;
       p.min_m = p.min_m.cwiseMin(s.min_m);

@@ -69,6 +69,7 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
 // them spread over more than 0.5 m of the section is a frame. Only the class changes: what the
 // decision uses (clearances, profiles, spans) stays as each fragment's own.
 void classify_chains(std::vector<Obstacle>& obstacles, const FeatureConfig& config);
+
 // The beams meet the lining at a grazing angle, and the part of a beam's footprint that misses an
 // object lands on the lining tens of centimetres behind it: returns blending the two lie on the beam
 // between them, beyond the object and nearer the lining than its top. A few of them make a small
