@@ -181,7 +181,9 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
   std::vector<Lining> lining(n_cells);
   std::vector<Sample> samples;
   std::vector<float> meds, sigmas;
-  // ci: the point's cell (cell_of).
+  // ci: the point's cell (cell_of). kFarCells: how far along the track (and 2 cells across) a
+  // neighbourhood with too few points borrows the lining.
+  constexpr int kFarCells = 4;
   auto lining_at = [&](const envelope::ZonePoint& z, size_t ci) -> const Lining& {
     Lining& l = lining[ci];
     if (l.computed) return l;
@@ -201,6 +203,19 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
         if (u - u0 > 0.5 * perimeter) u -= perimeter;
         if (u0 - u > 0.5 * perimeter) u += perimeter;
         samples.push_back({st.s_m, u, st.median_m, true});
+        meds.push_back(st.median_m);
+        sigmas.push_back(st.sigma_m);
+      }
+    }
+    // Far ahead, where the beams are sparse, a neighbourhood may hold too few points: the lining a few
+    // cells further along the track (it changes slowly along it) says more than the nominal gap,
+    // which a narrowed section makes wrong by centimetres (its lining then stood "proud" of it).
+    const bool far = meds.empty();
+    for (int ds = -kFarCells; far && ds <= kFarCells; ++ds) {
+      for (int du = -2; du <= 2; ++du) {
+        const long c = cells.index(dir, a, sb + ds, ub + du);
+        if (c < 0 || !known(static_cast<size_t>(c))) continue;
+        const Stat& st = cell_stat(static_cast<size_t>(c));
         meds.push_back(st.median_m);
         sigmas.push_back(st.sigma_m);
       }
@@ -280,7 +295,8 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     }
     // What the decision needs: the clearance to the actuators' envelope (a monitor contour is not one).
     const auto real = monitor ? env.working().clearance({z.y_m, z.z_m}) : envelope::Clearance{distance, z.contour};
-    r.candidates.push_back({static_cast<uint32_t>(i), seed, intrusion, static_cast<int8_t>(real.actuator),
+    const bool lining_noise = intrusion && lining_known && lining_m >= margin && proud < seed_proud;
+    r.candidates.push_back({static_cast<uint32_t>(i), seed, intrusion, lining_noise, static_cast<int8_t>(real.actuator),
                             static_cast<float>(real.plain_m), static_cast<float>(lining_m), static_cast<float>(proud),
                             static_cast<float>(sigma_m)});
   }

@@ -1,6 +1,8 @@
 // The spatial filter: which points of the watched zone are obstacle candidates. Two rules:
 //  - inside the inflated envelope (clearance < margin): always a candidate, whatever it is (the lining
-//    itself standing inwards at a change of cross-section is exactly such a case);
+//    itself standing inwards at a change of cross-section is exactly such a case); marked when the
+//    lining there lies beyond the margin and the point stands out of it less than a band seed must
+//    (the near tail of the lining's noise: features take the lining's clearance for it);
 //  - in the monitoring band (margin <= clearance < band): a candidate only when it stands proud of the
 //    lining there;
 //  - near a monitor contour (the lining between antennas, part of the detection width): a candidate
@@ -49,6 +51,7 @@ struct Candidate {
   uint32_t zone_index;       // into the zone points
   bool seed;                 // a candidate proper; false: support (joins a cluster, cannot start one)
   bool intrusion;            // inside the inflated envelope
+  bool lining_noise;         // ... only by the lining's noise: where the lining lies beyond the margin, out of it by less than a band seed
   int8_t actuator;           // nearest actuator (exact)
   float clearance_m;         // exact signed distance to the plain working-position envelope (actuators)
   float lining_clearance_m;  // the lining's distance to the watched contour at this point (model)

@@ -178,7 +178,7 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
   std::vector<Obstacle> out;
   out.reserve(clusters.members.size());
   std::vector<Eigen::Vector3d> xyz;
-  std::vector<double> clearance, clearance_now, proud, lining, sigma, seed_proud, ahead_of, across_of;
+  std::vector<double> clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of;
   for (const auto& members : clusters.members) {
     Obstacle o;
     o.points = static_cast<int>(members.size());
@@ -186,7 +186,6 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
     clearance.clear();
     clearance_now.clear();
     proud.clear();
-    lining.clear();
     sigma.clear();
     seed_proud.clear();
     ahead_of.clear();
@@ -203,11 +202,15 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
       const auto& z = ctx.zone[cand.zone_index];
       const Eigen::Vector3d p = ctx.map[z.index].xyz_m.cast<double>();
       xyz.push_back(p);
-      clearance.push_back(cand.clearance_m);
-      clearance_now.push_back(ctx.envelope->clearance_now_m(z.y_m, z.z_m));
+      // A point that only the lining's noise carried inside the margin stands for the lining there:
+      // the clearance of a surface beyond the margin is not that of its noise's near tail (a transition
+      // 49 mm from the antennas was reported at 25 mm in every cycle). Not beside the mast (actuator
+      // 0), where the filter's "lining" is whatever is there.
+      const double noise_m = cand.lining_noise && cand.actuator != 0 ? cand.proud_m : 0.0f;
+      clearance.push_back(cand.clearance_m + noise_m);
+      clearance_now.push_back(ctx.envelope->clearance_now_m(z.y_m, z.z_m) + noise_m);
       proud.push_back(cand.proud_m);
       if (cand.seed) seed_proud.push_back(cand.proud_m);
-      lining.push_back(cand.lining_clearance_m);
       sigma.push_back(cand.lining_sigma_m);
       if (cand.seed) intrusion_only = intrusion_only && cand.intrusion;
       s_lo = std::min(s_lo, static_cast<double>(z.s_m));
@@ -224,7 +227,7 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
       sum_sh += z.s_m * height_here;
       dir_sum += z.direction;
       ++per_actuator[static_cast<size_t>(std::clamp<int>(cand.actuator, 0, 3))];
-      section.emplace_back(cand.clearance_m, Eigen::Vector2f(z.y_m, z.z_m));
+      section.emplace_back(clearance.back(), Eigen::Vector2f(z.y_m, z.z_m));
     }
     const double n = static_cast<double>(members.size());
     o.direction = static_cast<int8_t>(dir_sum >= 0 ? 1 : -1);

@@ -83,5 +83,26 @@ TEST(SpatialFilter, LiningReachingIntoTheInflatedEnvelopeIsAnIntrusion) {
   EXPECT_GT(d.filter.intrusion_points, 100);
 }
 
+TEST(SpatialFilter, LiningJustBeyondTheMarginIsNotAnIntrusionWhereverItsNoiseReaches) {
+  // Antenna 2 raised by 55 mm (the section narrowed by 55 mm there): the lining is 45-50 mm from it,
+  // 15-20 mm beyond the 30 mm margin. Its range noise (1 cm across the lining a few metres ahead, in
+  // this map) still carries points inside the inflated envelope; clusters of them were reported at
+  // 22-27 mm, 2 cm nearer than the lining is, in every draw: a warning and a retraction for a lining
+  // that does not intrude. Nothing beside antenna 2 may be reported inside the margin.
+  auto env_cfg = risk_test::demo_envelope();
+  for (auto& v : env_cfg.actuators[2].contour_m) v += Eigen::Vector2d(0.3906, 0.9205) * 0.055;
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    SceneConfig scene;
+    scene.seed = seed;
+    const auto d = run(scene, env_cfg);
+    EXPECT_GT(d.filter.lining_cells, 50) << "the lining near the antennas is modelled";
+    for (const auto& o : d.obstacles) {
+      if (o.actuator != 2) continue;
+      EXPECT_GE(o.clearance_m, env_cfg.margin_m) << "seed " << seed << ": " << o.points << " points " << o.distance_ahead_m
+                                                 << " m ahead, " << o.height_m << " m out of the lining";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tg::cluster
