@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <unordered_set>
 
 #include "common/config.hpp"
 
@@ -150,8 +151,6 @@ int8_t classify(const Obstacle& o, double along_m, double across_m, double slope
   return tg::obstacle::CLASS_RAISED_OBJECT;
 }
 
-constexpr size_t kProfileNearest = 24, kProfileSpread = 24;
-
 }  // namespace
 
 FeatureConfig parse_feature_config(config::Node& n) {
@@ -179,6 +178,7 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
   out.reserve(clusters.members.size());
   std::vector<Eigen::Vector3d> xyz;
   std::vector<double> clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of;
+  std::vector<Eigen::Vector2f> section_yz;
   for (const auto& members : clusters.members) {
     Obstacle o;
     o.points = static_cast<int>(members.size());
@@ -298,19 +298,27 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
       o.lateral_m += d.normal_m * n_yz.x();
       o.vertical_m += d.normal_m * n_yz.y();
     }
-    // The profile: the nearest points first (they set the retraction), then a spread of the rest;
-    // without those nearer than the robust clearance (noise, as for the clearance itself).
+    // The profile: the cross-section covered, nearest points first (they set the retraction), without
+    // those nearer than the robust clearance (noise, as for the clearance itself).
     std::sort(section.begin(), section.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     size_t skip = 0;
     while (skip + 1 < section.size() && section[skip].first < o.clearance_m - 1e-6) ++skip;
-    section.erase(section.begin(), section.begin() + static_cast<long>(skip));
-    const size_t nearest = std::min<size_t>(section.size(), kProfileNearest);
-    for (size_t k = 0; k < nearest; ++k) o.profile_yz_m.push_back(section[k].second);
-    const size_t rest = section.size() - nearest, step = std::max<size_t>(1, rest / kProfileSpread);
-    for (size_t k = nearest; k < section.size(); k += step) o.profile_yz_m.push_back(section[k].second);
+    section_yz.clear();
+    for (size_t k = skip; k < section.size(); ++k) section_yz.push_back(section[k].second);
+    cover_section(section_yz, o.profile_yz_m);
     out.push_back(std::move(o));
   }
   return out;
+}
+
+void cover_section(std::span<const Eigen::Vector2f> yz_m, std::vector<Eigen::Vector2f>& profile) {
+  std::unordered_set<int64_t> taken;
+  taken.reserve(yz_m.size());
+  for (const auto& p : yz_m) {
+    const auto iy = static_cast<int64_t>(std::floor(p.x() / kProfileCell_m));
+    const auto iz = static_cast<int64_t>(std::floor(p.y() / kProfileCell_m));
+    if (taken.insert(iy * 1'000'003 + iz).second) profile.push_back(p);
+  }
 }
 
 namespace {

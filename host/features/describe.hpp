@@ -83,4 +83,13 @@ void classify_chains(std::vector<Obstacle>& obstacles, const FeatureConfig& conf
 // travel; 0: never). In place, order kept.
 void absorb_blend_shadows(std::vector<Obstacle>& obstacles, double shadow_reach_m);
 
+// A cluster's profile (what the decision plans a retraction against): one point of every
+// kProfileCell_m square of the cross-section that holds any, the first of the square in the order
+// given (nearest the envelope first, for an obstacle), appended to profile. Every point of the
+// cluster then lies within the square's diagonal (28 mm) of a profile point, less than the margin and
+// clearance allowance a plan keeps (30 + 20 mm); a fixed number of samples (48, as before) left
+// gaps of 10 cm and more along a catenary frame's tubes, which a plan could have posed an antenna in.
+inline constexpr double kProfileCell_m = 0.02;
+void cover_section(std::span<const Eigen::Vector2f> yz_m, std::vector<Eigen::Vector2f>& profile);
+
 }  // namespace tg::features

@@ -59,15 +59,16 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
     features::Obstacle b;
     b.points = static_cast<int>(members.size());
     double s_lo = INFINITY, s_hi = -INFINITY, ahead = INFINITY, dir = 0;
-    const size_t step = std::max<size_t>(1, members.size() / 48);
-    for (size_t k = 0; k < members.size(); ++k) {
-      const auto& z = ws.corridor[members[k]];
+    ws.section.clear();
+    for (uint32_t m : members) {
+      const auto& z = ws.corridor[m];
       s_lo = std::min(s_lo, static_cast<double>(z.s_m));
       s_hi = std::max(s_hi, static_cast<double>(z.s_m));
       ahead = std::min(ahead, static_cast<double>(z.ahead_m));
       dir += z.direction;
-      if (k % step == 0) b.profile_yz_m.emplace_back(z.y_m, z.z_m);
+      ws.section.emplace_back(z.y_m, z.z_m);
     }
+    features::cover_section(ws.section, b.profile_yz_m);
     b.direction = static_cast<int8_t>(dir >= 0 ? 1 : -1);
     b.chainage_near_m = chainage_m + s_lo;
     b.chainage_far_m = chainage_m + s_hi;

@@ -39,6 +39,7 @@ struct DetectionWorkspace {
   std::vector<Eigen::Vector3f> cluster_points;
   std::vector<uint8_t> seeds;
   std::vector<float> scales;
+  std::vector<Eigen::Vector2f> section;
 };
 
 // How far from the working-position envelope a point is looked at: the monitoring band, the margin

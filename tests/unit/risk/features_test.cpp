@@ -225,5 +225,39 @@ TEST(Shadow, BlendedReturnsBeyondABoltJoinItAndEverythingElseStaysAsItWas) {
   EXPECT_EQ(two.size(), 2u);
 }
 
+
+// The profile a retraction is planned against covers the whole section: a catenary frame's drop tube,
+// arm and brace (3000 points; 48 samples left 10 cm gaps) each within a 2 cm cell's diagonal of a
+// profile point, the nearest point first, and no two profile points in one cell.
+TEST(Profile, CoversEveryPartOfTheSectionWithinACellsDiagonal) {
+  std::vector<Eigen::Vector2f> section;
+  for (int i = 0; i < 1000; ++i) {
+    const float f = static_cast<float>(i) / 999.0f;
+    section.emplace_back(1.6f, 7.6f - 1.4f * f);                   // drop tube
+    section.emplace_back(1.6f - 2.0f * f, 6.2f);                   // arm across to the track
+    section.emplace_back(2.2f - 1.6f * f, 7.5f - 1.3f * f);        // brace
+  }
+  std::swap(section[0], section[1500]);
+  std::vector<Eigen::Vector2f> profile;
+  cover_section(section, profile);
+  ASSERT_FALSE(profile.empty());
+  EXPECT_EQ(profile.front(), section.front());
+  EXPECT_LT(profile.size(), 600u);
+  double worst = 0;
+  for (const auto& p : section) {
+    double d = INFINITY;
+    for (const auto& q : profile) d = std::min(d, static_cast<double>((p - q).norm()));
+    worst = std::max(worst, d);
+  }
+  EXPECT_LE(worst, kProfileCell_m * std::sqrt(2.0) + 1e-6);
+  for (size_t a = 0; a < profile.size(); ++a) {
+    for (size_t b = a + 1; b < profile.size(); ++b) {
+      const bool same = std::floor(profile[a].x() / kProfileCell_m) == std::floor(profile[b].x() / kProfileCell_m) &&
+                        std::floor(profile[a].y() / kProfileCell_m) == std::floor(profile[b].y() / kProfileCell_m);
+      ASSERT_FALSE(same) << a << " " << b;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tg::features
