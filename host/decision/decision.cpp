@@ -32,6 +32,19 @@ double least_clearance(const std::vector<Eigen::Vector2f>& profile, const envelo
 
 }  // namespace
 
+double pose_clearance(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env,
+                      const std::array<int32_t, 4>& retraction_mm) {
+  double least = INFINITY;
+  if (env.actuators.empty()) return least;
+  const Eigen::Vector2d arm_offset = env.actuators[0].retract_direction * (retraction_mm[0] * 1e-3);
+  for (size_t a = 0; a < env.actuators.size(); ++a) {
+    const auto& act = env.actuators[a];
+    const Eigen::Vector2d offset = a == 0 ? arm_offset : Eigen::Vector2d(arm_offset + act.retract_direction * (retraction_mm[a] * 1e-3));
+    least = std::min(least, least_clearance(profile, act.contour_m, offset));
+  }
+  return least;
+}
+
 Plan plan_retraction(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env, double margin_m,
                      int step_mm, int max_mm) {
   Plan plan;
@@ -257,6 +270,37 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
     r = std::max(r, h.target_mm);
   }
   cmd.holds = holds_;
+  bool combined_unclearable = false;
+  if (!holds_.empty() && motion.valid) {
+    // The holds come from plans made one obstacle at a time, and each actuator takes the largest of
+    // its holds: a pose that no plan checked. One plan retracted antenna 2 fully, another pulled the
+    // arm 650 mm in, and together they put antenna 2 81 mm into a catenary frame's drop. The pose is
+    // checked against everything remembered where it is held (the arm's span now to the furthest
+    // held obstacle); when it does not keep the margin, one plan for all of that replaces it.
+    const double pad = 0.5;
+    double lo = motion.chainage_m + envelope_.arm_rear_x_m - pad, hi = motion.chainage_m + envelope_.arm_front_x_m + pad;
+    for (const auto& h : holds_) {
+      lo = std::min(lo, h.chainage_lo_m - pad);
+      hi = std::max(hi, h.chainage_hi_m + pad);
+    }
+    std::vector<Eigen::Vector2f> joint;
+    for (const auto& m : memory_) {
+      if (m.hi_m < lo || m.lo_m > hi) continue;
+      joint.insert(joint.end(), m.profile.begin(), m.profile.end());
+    }
+    if (!joint.empty() && pose_clearance(joint, envelope_, cmd.retraction_mm) < margin) {
+      const Plan plan = plan_retraction(joint, envelope_, margin + config_.clearance_allowance_m, config_.step_mm,
+                                        config_.max_retraction_mm);
+      if (plan.feasible) {
+        cmd.retraction_mm = plan.retraction_mm;
+      } else {
+        // As for one obstacle that nothing clears: everything as far as it goes, and the alarm.
+        combined_unclearable = true;
+        cmd.risk_level = tg::obstacle::RISK_ALARM;
+        for (size_t k = 0; k < envelope_.actuators.size(); ++k) cmd.retraction_mm[k] = config_.max_retraction_mm;
+      }
+    }
+  }
 
   const int urgent = cmd.urgent_index();
   if (urgent >= 0 && obstacles[static_cast<size_t>(urgent)].risk_level >= tg::obstacle::RISK_WARNING) {
@@ -271,6 +315,7 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
   } else if (!holds_.empty()) {
     cmd.reason = "holding retraction until the arm has passed " + std::to_string(holds_.size()) + " obstacle(s)";
   }
+  if (combined_unclearable) cmd.reason += " (ALARM: no retraction clears all held obstacles together)";
   return cmd;
 }
 

@@ -13,6 +13,9 @@
 //    actuator; a hold only grows, and is released once the arm has passed the obstacle (track-fixed,
 //    by chainage: the obstacle lies wholly behind the arm's trailing face in the direction of travel)
 //    and min_hold_s has elapsed. Holds survive a reversal: the arm must pass the obstacle again.
+//    Each actuator takes the largest of its holds, a pose no single plan checked: it is posed against
+//    every remembered profile from the arm to the furthest held obstacle, and where it does not keep
+//    the margin one plan for all of them replaces it (none: everything retracted, alarm).
 //  - One decision per direction of travel: the most urgent obstacle ahead of each end.
 // Stateful, but time and motion are inputs: replaying the same inputs gives the same commands.
 #pragma once
@@ -103,6 +106,10 @@ struct Plan {
   std::array<int32_t, 4> retraction_mm{};
   bool feasible = false;
 };
+// Least signed distance of a profile to every actuator's contour posed by these retractions (the
+// arm's moves the antennas with it).
+double pose_clearance(const std::vector<Eigen::Vector2f>& profile_yz_m, const envelope::EnvelopeConfig& envelope,
+                      const std::array<int32_t, 4>& retraction_mm);
 Plan plan_retraction(const std::vector<Eigen::Vector2f>& profile_yz_m, const envelope::EnvelopeConfig& envelope,
                      double margin_m, int step_mm, int max_mm);
 

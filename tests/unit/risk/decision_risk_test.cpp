@@ -280,6 +280,52 @@ TEST(PlanRetraction, ATubeThroughTheAntennaNeedsTheArmOrCannotBeCleared) {
   EXPECT_EQ(s.retraction_mm[0], 1000);
 }
 
+// Each obstacle's plan is checked against everything from the arm to the obstacle; the arm holds, per
+// actuator, the largest of the plans. P at 110 m: a rod hanging to 6.9 m at y 0.45 (the antenna alone
+// goes 330 mm down, under it) and a box at y -0.7, 6.75 m (0.2 m beside the antenna). Q at 115 m: a
+// tube at y 0.2 through the antenna; its plan, P included, swings the antenna 330 mm left, past the
+// rod, and leaves it up. Together the antenna goes down and left, onto the box.
+TEST(DecisionRisk, TheCombinedHoldsKeepTheMarginFromEveryHeldObstacle) {
+  auto env = mast_and_antenna();
+  env.actuators[0].retract_direction = {-1, 0};
+  env.arm_front_x_m = 0.75;
+  env.arm_rear_x_m = -0.75;
+  features::Obstacle p = tracked(1, -0.3, 10, 110);
+  for (float z = 6.9f; z <= 7.3f; z += 0.05f) p.profile_yz_m.emplace_back(0.45f, z);
+  p.profile_yz_m.emplace_back(-0.7f, 6.75f);
+  features::Obstacle q = tracked(2, -0.3, 15, 115);
+  for (float z = 5.0f; z <= 7.6f; z += 0.05f) q.profile_yz_m.emplace_back(0.2f, z);
+  const std::vector<features::Obstacle> both{p, q};
+  std::vector<Eigen::Vector2f> all = p.profile_yz_m;
+  all.insert(all.end(), q.profile_yz_m.begin(), q.profile_yz_m.end());
+  // The case: P's plan and the joint plan differ, and their per-actuator maximum hits the box.
+  const Plan p_alone = plan_retraction(p.profile_yz_m, env, 0.03, 10, 1000), joint = plan_retraction(all, env, 0.03, 10, 1000);
+  ASSERT_TRUE(p_alone.feasible && joint.feasible);
+  EXPECT_EQ(p_alone.retraction_mm[0], 0);
+  EXPECT_EQ(p_alone.retraction_mm[1], 330);
+  EXPECT_EQ(joint.retraction_mm[0], 330);
+  EXPECT_EQ(joint.retraction_mm[1], 0);
+  ASSERT_LT(pose_clearance(all, env, {330, 330, 0, 0}), 0.0);
+
+  Decision d(DecisionConfig{}, env);
+  for (int k = 0; k <= 20; ++k) {
+    // At 1 m/s from 10 m before P to beyond it: each seen while 3 m or more ahead of the arm's
+    // face, remembered nearer.
+    const double at = 100 + 0.5 * k, front = at + env.arm_front_x_m;
+    std::vector<features::Obstacle> obs;
+    for (auto o : both) {
+      o.distance_ahead_m = o.chainage_near_m - front;
+      if (o.distance_ahead_m >= 3) obs.push_back(o);
+    }
+    const Command c = d.update(obs, {true, at, 1.0, 1}, k * kS / 2);
+    EXPECT_GE(pose_clearance(all, env, c.retraction_mm), env.margin_m)
+        << "at " << at << ": arm " << c.retraction_mm[0] << " mm, antenna " << c.retraction_mm[1] << " mm";
+    if (k == 0) {
+      EXPECT_EQ(c.risk_level, +tg::obstacle::RISK_WARNING);
+    }
+  }
+}
+
 TEST(DecisionLogTest, EveryDecisionIsALineWithItsInputs) {
   const std::string path = ::testing::TempDir() + "/decisions.jsonl";
   std::remove(path.c_str());
