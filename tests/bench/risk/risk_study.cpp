@@ -210,10 +210,16 @@ int main(int argc, char** argv) {
     const int dir = motion.direction_at(end_ns) != 0 ? motion.direction_at(end_ns) : motion.direction;
     truth.samples.push_back(truth_model.sample(end_ns, reported, true, dir));
     if (print_arm) {
-      for (const auto& o : truth.samples.back().obstacles) {
+      // As the arm is, and as it would be once at the command (a pose that only the moving collides in
+      // is told apart from one that collides where it ends).
+      const auto& commanded = out.command.retraction_mm;
+      const eval::TruthSample at_command = truth_model.sample(end_ns, commanded, true, dir);
+      for (size_t k = 0; k < truth.samples.back().obstacles.size(); ++k) {
+        const auto& o = truth.samples.back().obstacles[k];
         if (!o.at_arm) continue;
-        std::printf("arm at %.2f (retraction %d %d %d %d): obstacle %d clearance %+.0f mm (actuator %d)\n", s_now, reported[0],
-                    reported[1], reported[2], reported[3], o.id, o.clearance_arm_m * 1e3, o.actuator);
+        std::printf("arm at %.2f (retraction %d %d %d %d): obstacle %d clearance %+.0f mm (actuator %d); at the command %d %d %d %d: %+.0f mm\n",
+                    s_now, reported[0], reported[1], reported[2], reported[3], o.id, o.clearance_arm_m * 1e3, o.actuator, commanded[0],
+                    commanded[1], commanded[2], commanded[3], at_command.obstacles[k].clearance_arm_m * 1e3);
       }
     }
     if (!quiet && n % 50 == 0) {
