@@ -45,35 +45,68 @@ double pose_clearance(const std::vector<Eigen::Vector2f>& profile, const envelop
   return least;
 }
 
+namespace {
+
+// A profile and an arm: each antenna's smallest clearing retraction with the arm at r0 (and, asked
+// for, the first clearing one from a preferred retraction up).
+class Poser {
+ public:
+  Poser(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env, double margin_m, int step_mm, int max_mm)
+      : profile_(profile), env_(env), margin_m_(margin_m), step_mm_(step_mm), max_mm_(max_mm) {}
+
+  bool arm_clears(int32_t r0) const {
+    return least_clearance(profile_, env_.actuators[0].contour_m, arm_offset(r0)) >= margin_m_;
+  }
+  // The first clearing retraction of antenna a at or above from_mm, or -1.
+  int32_t antenna_from(size_t a, int32_t r0, int32_t from_mm) const {
+    const auto& act = env_.actuators[a];
+    const Eigen::Vector2d base = arm_offset(r0);
+    int32_t ra = from_mm;
+    for (;;) {
+      const double c = least_clearance(profile_, act.contour_m, base + act.retract_direction * (ra * 1e-3));
+      if (c >= margin_m_) return ra;
+      // Moving a contour by d (a unit direction) changes no distance by more than d, so no step
+      // nearer than the shortfall clears: the first clearing step is found without trying each
+      // (the step-by-step search was a third of the host's time among catenary frames).
+      const auto shortfall_steps = static_cast<int32_t>(std::ceil((margin_m_ - c) * 1e3 / step_mm_ - 1e-9));
+      ra += step_mm_ * std::max<int32_t>(1, shortfall_steps);
+      if (ra > max_mm_) return -1;
+    }
+  }
+  // With the arm at r0: each antenna's smallest clearing retraction, or false.
+  bool least_at(int32_t r0, std::array<int32_t, 4>& r) const {
+    if (!arm_clears(r0)) return false;
+    r = {r0, 0, 0, 0};
+    for (size_t a = 1; a < env_.actuators.size(); ++a) {
+      r[a] = antenna_from(a, r0, 0);
+      if (r[a] < 0) return false;
+    }
+    return true;
+  }
+
+ private:
+  Eigen::Vector2d arm_offset(int32_t r0) const { return env_.actuators[0].retract_direction * (r0 * 1e-3); }
+  const std::vector<Eigen::Vector2f>& profile_;
+  const envelope::EnvelopeConfig& env_;
+  double margin_m_;
+  int step_mm_, max_mm_;
+};
+
+}  // namespace
+
+int32_t largest_travel_mm(const std::array<int32_t, 4>& a, const std::array<int32_t, 4>& b) {
+  int32_t t = 0;
+  for (size_t k = 0; k < a.size(); ++k) t = std::max(t, std::abs(a[k] - b[k]));
+  return t;
+}
+
 Plan plan_retraction(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env, double margin_m,
                      int step_mm, int max_mm) {
   Plan plan;
   if (profile.empty() || env.actuators.empty()) return plan;
-  const auto& arm = env.actuators[0];
-  // With the arm at r0: each antenna's smallest clearing retraction, or false.
-  auto antennas_at = [&](int32_t r0, std::array<int32_t, 4>& r) {
-    const Eigen::Vector2d arm_offset = arm.retract_direction * (r0 * 1e-3);
-    if (least_clearance(profile, arm.contour_m, arm_offset) < margin_m) return false;
-    r = {r0, 0, 0, 0};
-    for (size_t a = 1; a < env.actuators.size(); ++a) {
-      const auto& act = env.actuators[a];
-      int32_t ra = 0;
-      for (;;) {
-        const double c = least_clearance(profile, act.contour_m, arm_offset + act.retract_direction * (ra * 1e-3));
-        if (c >= margin_m) break;
-        // Moving a contour by d (a unit direction) changes no distance by more than d, so no step
-        // nearer than the shortfall clears: the first clearing step is found without trying each
-        // (the step-by-step search was a third of the host's time among catenary frames).
-        const auto shortfall_steps = static_cast<int32_t>(std::ceil((margin_m - c) * 1e3 / step_mm - 1e-9));
-        ra += step_mm * std::max<int32_t>(1, shortfall_steps);
-        if (ra > max_mm) return false;
-      }
-      r[a] = ra;
-    }
-    return true;
-  };
+  const Poser poser(profile, env, margin_m, step_mm, max_mm);
   std::array<int32_t, 4> r{};
-  if (antennas_at(0, r)) {
+  if (poser.least_at(0, r)) {
     plan = {r, true};
     return plan;
   }
@@ -81,16 +114,53 @@ Plan plan_retraction(const std::vector<Eigen::Vector2f>& profile, const envelope
   const int32_t coarse = std::max(step_mm, 50);
   for (int32_t r0 = coarse; r0 <= max_mm + coarse - 1; r0 += coarse) {
     const int32_t hi = std::min<int32_t>(r0, max_mm);
-    if (!antennas_at(hi, r)) continue;
+    if (!poser.least_at(hi, r)) continue;
     std::array<int32_t, 4> best = r;
     for (int32_t f = hi - step_mm; f > hi - coarse && f > 0; f -= step_mm) {
-      if (!antennas_at(f, r)) break;
+      if (!poser.least_at(f, r)) break;
       best = r;
     }
     plan = {best, true};
     return plan;
   }
   return plan;  // nothing within the travel clears it
+}
+
+Plan quickest_retraction(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env, double margin_m,
+                         int step_mm, int max_mm, const std::array<int32_t, 4>& from_mm) {
+  Plan best;
+  if (profile.empty() || env.actuators.empty()) return best;
+  const Poser poser(profile, env, margin_m, step_mm, max_mm);
+  int32_t best_travel = 0, best_sum = 0;
+  // Each antenna: its least clearing retraction, or the first one from where it is heading, which
+  // ever is nearer to that.
+  auto consider = [&](int32_t r0) {
+    if (r0 < 0 || r0 > max_mm || !poser.arm_clears(r0)) return;
+    std::array<int32_t, 4> r{r0, 0, 0, 0};
+    for (size_t a = 1; a < env.actuators.size(); ++a) {
+      const int32_t least = poser.antenna_from(a, r0, 0);
+      if (least < 0) return;
+      const int32_t kept = from_mm[a] > least ? poser.antenna_from(a, r0, from_mm[a]) : -1;
+      r[a] = kept >= 0 && kept - from_mm[a] < from_mm[a] - least ? kept : least;
+    }
+    const int32_t travel = largest_travel_mm(r, from_mm);
+    int32_t sum = 0;
+    for (int32_t v : r) sum += v;
+    if (!best.feasible || travel < best_travel || (travel == best_travel && sum < best_sum)) {
+      best = {r, true};
+      best_travel = travel;
+      best_sum = sum;
+    }
+  };
+  // Coarse over the arm's travel, then every step around the best.
+  const int32_t coarse = std::max(step_mm, 50);
+  for (int32_t r0 = 0; r0 <= max_mm; r0 += coarse) consider(r0);
+  consider(max_mm);
+  if (best.feasible) {
+    const int32_t centre = best.retraction_mm[0];
+    for (int32_t r0 = centre - coarse + step_mm; r0 < centre + coarse; r0 += step_mm) consider(r0);
+  }
+  return best;
 }
 
 DecisionConfig parse_decision_config(config::Node& n) {
@@ -121,6 +191,7 @@ void Decision::add_hold(const HoldState& h) {
     const bool overlapping = e.actuator == h.actuator && h.chainage_lo_m <= e.chainage_hi_m + 0.1 &&
                              e.chainage_lo_m <= h.chainage_hi_m + 0.1;
     if (same_track || overlapping) {
+      if (h.target_mm >= e.target_mm) e.planned_against = h.planned_against;
       e.target_mm = std::max(e.target_mm, h.target_mm);
       e.chainage_lo_m = std::min(e.chainage_lo_m, h.chainage_lo_m);
       e.chainage_hi_m = std::max(e.chainage_hi_m, h.chainage_hi_m);
@@ -189,6 +260,7 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
       // Retract by the shortfall from the working position, in whole steps; with a profile, the
       // retraction of every actuator that clears it (which may be the arm's, or none).
       const double needed_m = std::max(0.0, config_.clearance_allowance_m - a.inflated_clearance_m);
+      std::shared_ptr<const std::vector<Eigen::Vector2f>> planned_against;
       const int32_t steps = static_cast<int32_t>(std::ceil(needed_m * 1000.0 / config_.step_mm - 1e-9));
       a.needed_mm = steps * config_.step_mm;
       a.plan_mm = {};
@@ -203,13 +275,34 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
           lo = std::min(lo, motion.chainage_m + envelope_.arm_rear_x_m - pad);
           hi = std::max(hi, motion.chainage_m + envelope_.arm_front_x_m + pad);
         }
-        std::vector<Eigen::Vector2f> joint = o.profile_yz_m;
+        auto joint = std::make_shared<std::vector<Eigen::Vector2f>>(o.profile_yz_m);
         for (const auto& m : memory_) {
           if (m.hi_m < lo || m.lo_m > hi) continue;
-          joint.insert(joint.end(), m.profile.begin(), m.profile.end());
+          joint->insert(joint->end(), m.profile.begin(), m.profile.end());
         }
-        const Plan plan = plan_retraction(joint, envelope_, margin + config_.clearance_allowance_m, config_.step_mm,
-                                          config_.max_retraction_mm);
+        planned_against = std::move(joint);
+        Plan plan = plan_retraction(*planned_against, envelope_, margin + config_.clearance_allowance_m, config_.step_mm,
+                                    config_.max_retraction_mm);
+        // The least retraction may be out of reach before the obstacle is (a catenary frame's brace
+        // seen 9.5 m ahead: the antenna 900 mm to go, 4.5 s, with 3.4 s left); then the pose reached
+        // soonest from where the arm is heading.
+        const double budget_s = a.time_to_reach_s - config_.reaction_s;
+        auto travel_s = [&](const Plan& p) {
+          return largest_travel_mm(p.retraction_mm, last_command_mm_) * 1e-3 / config_.actuator_speed_m_s;
+        };
+        // A plan that would move an actuator beyond where the arm is heading, when that pose already
+        // clears: the pose it heads to (the least plan took another branch, more antenna and less arm,
+        // and its maximum with the holds sent antenna 2 120 mm further for nothing, too late).
+        bool beyond = false;
+        for (size_t k = 0; k < envelope_.actuators.size(); ++k) beyond = beyond || plan.retraction_mm[k] > last_command_mm_[k];
+        if (plan.feasible && beyond &&
+            pose_clearance(*planned_against, envelope_, last_command_mm_) >= margin + config_.clearance_allowance_m) {
+          plan.retraction_mm = last_command_mm_;
+        } else if (plan.feasible && travel_s(plan) > budget_s) {
+          const Plan quick = quickest_retraction(*planned_against, envelope_, margin + config_.clearance_allowance_m,
+                                                 config_.step_mm, config_.max_retraction_mm, last_command_mm_);
+          if (quick.feasible && travel_s(quick) < travel_s(plan)) plan = quick;
+        }
         a.clearable = plan.feasible;
         // Not clearable: everything as far as it goes (the operator is alarmed to stop the train).
         a.plan_mm = plan.feasible ? plan.retraction_mm : std::array<int32_t, 4>{};
@@ -224,7 +317,7 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
       for (size_t k = 0; k < envelope_.actuators.size(); ++k) {
         if (a.plan_mm[k] <= 0) continue;
         add_hold({o.track_id, static_cast<int>(k), a.plan_mm[k], o.chainage_near_m, o.chainage_far_m,
-                  time_ns + static_cast<int64_t>(config_.min_hold_s * 1e9)});
+                  time_ns + static_cast<int64_t>(config_.min_hold_s * 1e9), planned_against});
         a.held = true;
       }
     }
@@ -276,7 +369,9 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
     // its holds: a pose that no plan checked. One plan retracted antenna 2 fully, another pulled the
     // arm 650 mm in, and together they put antenna 2 81 mm into a catenary frame's drop. The pose is
     // checked against everything remembered where it is held (the arm's span now to the furthest
-    // held obstacle); when it does not keep the margin, one plan for all of that replaces it.
+    // held obstacle) and what each hold's plan saw; when it does not keep the margin, one plan for
+    // all of that replaces it. Without the holds' own profiles a catenary frame's brace, seen in one
+    // cycle and missed in the next, was forgotten, and the joint plan undid the retraction it needed.
     const double pad = 0.5;
     double lo = motion.chainage_m + envelope_.arm_rear_x_m - pad, hi = motion.chainage_m + envelope_.arm_front_x_m + pad;
     for (const auto& h : holds_) {
@@ -287,6 +382,13 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
     for (const auto& m : memory_) {
       if (m.hi_m < lo || m.lo_m > hi) continue;
       joint.insert(joint.end(), m.profile.begin(), m.profile.end());
+    }
+    std::vector<const std::vector<Eigen::Vector2f>*> added;
+    for (const auto& h : holds_) {
+      const auto* p = h.planned_against.get();
+      if (p == nullptr || std::find(added.begin(), added.end(), p) != added.end()) continue;
+      added.push_back(p);
+      joint.insert(joint.end(), p->begin(), p->end());
     }
     if (!joint.empty() && pose_clearance(joint, envelope_, cmd.retraction_mm) < margin) {
       const Plan plan = plan_retraction(joint, envelope_, margin + config_.clearance_allowance_m, config_.step_mm,
@@ -316,6 +418,7 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
     cmd.reason = "holding retraction until the arm has passed " + std::to_string(holds_.size()) + " obstacle(s)";
   }
   if (combined_unclearable) cmd.reason += " (ALARM: no retraction clears all held obstacles together)";
+  last_command_mm_ = cmd.retraction_mm;
   return cmd;
 }
 

@@ -9,13 +9,17 @@
 //    drops back only once its inflated clearance exceeds the hysteresis (no flicker on noise).
 //  - Retraction: absolute, from the working position, rounded up to whole steps, so that it does not
 //    depend on where the arm happens to be while it moves; found by posing the contours against the
-//    obstacle's cross-section profile (plan_retraction), which also tells which actuator must move. Each warning obstacle adds a hold on its
-//    actuator; a hold only grows, and is released once the arm has passed the obstacle (track-fixed,
+//    obstacle's cross-section profile (plan_retraction: the least retraction), which also tells
+//    which actuator must move. Where the arm already heads to a pose that clears the obstacle, that
+//    pose is its plan (no travel for another branch of the same clearance); where the least
+//    retraction cannot be reached from there before the obstacle, the pose reached soonest
+//    (quickest_retraction). Each warning obstacle adds a hold on each actuator its plan moves; a hold only grows, and is released once the arm has passed the obstacle (track-fixed,
 //    by chainage: the obstacle lies wholly behind the arm's trailing face in the direction of travel)
 //    and min_hold_s has elapsed. Holds survive a reversal: the arm must pass the obstacle again.
 //    Each actuator takes the largest of its holds, a pose no single plan checked: it is posed against
-//    every remembered profile from the arm to the furthest held obstacle, and where it does not keep
-//    the margin one plan for all of them replaces it (none: everything retracted, alarm).
+//    every remembered profile from the arm to the furthest held obstacle and what each hold's plan
+//    was made against, and where it does not keep the margin one plan for all of them replaces it
+//    (none: everything retracted, alarm).
 //  - One decision per direction of travel: the most urgent obstacle ahead of each end.
 // Stateful, but time and motion are inputs: replaying the same inputs gives the same commands.
 #pragma once
@@ -23,6 +27,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -84,6 +89,10 @@ struct HoldState {
   int32_t target_mm;
   double chainage_lo_m, chainage_hi_m;  // the obstacle's track span
   int64_t not_before_ns;                // min_hold_s after it was last confirmed
+  // What the plan that set target_mm was made against (the obstacle and everything remembered near
+  // it then). A part seen in one cycle and missed in the next is forgotten by the memory, not by the
+  // hold it caused: the combined check plans against it too.
+  std::shared_ptr<const std::vector<Eigen::Vector2f>> planned_against;
 };
 
 struct Command {
@@ -112,6 +121,14 @@ double pose_clearance(const std::vector<Eigen::Vector2f>& profile_yz_m, const en
                       const std::array<int32_t, 4>& retraction_mm);
 Plan plan_retraction(const std::vector<Eigen::Vector2f>& profile_yz_m, const envelope::EnvelopeConfig& envelope,
                      double margin_m, int step_mm, int max_mm);
+// The clearing pose that the actuators reach soonest from `from` (all move at once, at one speed: the
+// least largest travel; then the least retraction). For when plan_retraction's pose, the least
+// retraction, cannot be reached before the obstacle: the arm's and an antenna's travel often add up,
+// and sharing it between them halves the time.
+Plan quickest_retraction(const std::vector<Eigen::Vector2f>& profile_yz_m, const envelope::EnvelopeConfig& envelope,
+                         double margin_m, int step_mm, int max_mm, const std::array<int32_t, 4>& from_mm);
+// The largest travel of any actuator between two poses.
+int32_t largest_travel_mm(const std::array<int32_t, 4>& a, const std::array<int32_t, 4>& b);
 
 class Decision {
  public:
@@ -141,6 +158,7 @@ class Decision {
   envelope::EnvelopeConfig envelope_;
   std::vector<HoldState> holds_;
   std::vector<Remembered> memory_;
+  std::array<int32_t, 4> last_command_mm_{};  // where the arm is heading (the last command)
   std::map<int32_t, int8_t> track_risk_;  // last risk of each tracked obstacle, for the hysteresis
   struct Sightings {
     int cycles = 0;

@@ -184,6 +184,39 @@ TEST(PlanRetraction, TheDecisionPlansAgainstTheProfileWithTheAllowance) {
   EXPECT_EQ(c.retraction_mm[1], 40);  // 10 mm above the face: 20 for the margin + 20 for the allowance
 }
 
+// The arm and the antenna both retract downwards, so their travels add: a bolt 95 mm into the
+// antenna needs 125 mm between them (130 in steps). The least retraction is the antenna's alone; the pose reached
+// soonest shares it (about 65 mm each), and one already heading further stays where it heads.
+TEST(PlanRetraction, TheQuickestPoseSharesTheTravelAndKeepsWhereTheArmHeads) {
+  const auto env = mast_and_antenna();
+  const std::vector<Eigen::Vector2f> bolt{{0.0f, 7.105f}, {0.0f, 7.3f}};
+  const Plan least = plan_retraction(bolt, env, 0.03, 10, 1000);
+  ASSERT_TRUE(least.feasible);
+  EXPECT_EQ(least.retraction_mm[0], 0);
+  EXPECT_EQ(least.retraction_mm[1], 130);
+  const Plan quick = quickest_retraction(bolt, env, 0.03, 10, 1000, {0, 0, 0, 0});
+  ASSERT_TRUE(quick.feasible);
+  EXPECT_LE(largest_travel_mm(quick.retraction_mm, {0, 0, 0, 0}), 70);
+  EXPECT_GE(pose_clearance(bolt, env, quick.retraction_mm), 0.03 - 1e-9);
+  const Plan kept = quickest_retraction(bolt, env, 0.03, 10, 1000, {0, 300, 0, 0});
+  ASSERT_TRUE(kept.feasible);
+  EXPECT_EQ(kept.retraction_mm[0], 0);
+  EXPECT_EQ(kept.retraction_mm[1], 300);
+}
+
+// 3 m ahead at 2.5 m/s: 1.2 s, 0.9 s after the reaction time; the antenna's 130 mm alone take 1.3 s at
+// 0.1 m/s, the shared pose 0.7 s. The decision commands the shared pose, in time: a warning.
+TEST(DecisionRisk, APoseOutOfReachInTimeGivesWayToTheQuickest) {
+  Decision d(DecisionConfig{}, mast_and_antenna());
+  features::Obstacle o = tracked(3, -0.07, 3.0, 103);
+  o.profile_yz_m = {{0.0f, 7.105f}, {0.0f, 7.3f}};
+  std::vector<features::Obstacle> obs{o};
+  const Command c = d.update(obs, {true, 100, 2.5, 1}, 0);
+  EXPECT_LE(largest_travel_mm(c.retraction_mm, {0, 0, 0, 0}), 70);
+  EXPECT_GE(pose_clearance(o.profile_yz_m, mast_and_antenna(), c.retraction_mm), 0.03 - 1e-9);
+  EXPECT_EQ(obs[0].risk_level, +tg::obstacle::RISK_WARNING) << c.reason;
+}
+
 // The plan skips the retractions its shortfall rules out; it must find exactly what trying every step
 // finds (the first clearing one), on profiles of every kind: above, beside and through the antenna.
 TEST(PlanRetraction, SkippingByTheShortfallFindsWhatTryingEveryStepFinds) {
@@ -323,6 +356,36 @@ TEST(DecisionRisk, TheCombinedHoldsKeepTheMarginFromEveryHeldObstacle) {
     if (k == 0) {
       EXPECT_EQ(c.risk_level, +tg::obstacle::RISK_WARNING);
     }
+  }
+}
+
+// The same P and Q, but Q is reported only in the first cycle (a frame's brace seen once, then missed
+// where it lies in the heads' view, so the memory forgets it). Its hold keeps what its plan saw: the
+// joint plan for P's and Q's holds must still pull the arm in, not drop it for P's plan alone.
+TEST(DecisionRisk, AHoldKeepsWhatItsPlanSawWhenTheObstacleIsMissedLater) {
+  auto env = mast_and_antenna();
+  env.actuators[0].retract_direction = {-1, 0};
+  env.arm_front_x_m = 0.75;
+  env.arm_rear_x_m = -0.75;
+  features::Obstacle p = tracked(1, -0.3, 10, 110);
+  for (float z = 6.9f; z <= 7.3f; z += 0.05f) p.profile_yz_m.emplace_back(0.45f, z);
+  p.profile_yz_m.emplace_back(-0.7f, 6.75f);
+  features::Obstacle q = tracked(2, -0.3, 15, 115);
+  for (float z = 5.0f; z <= 7.6f; z += 0.05f) q.profile_yz_m.emplace_back(0.2f, z);
+  std::vector<Eigen::Vector2f> all = p.profile_yz_m;
+  all.insert(all.end(), q.profile_yz_m.begin(), q.profile_yz_m.end());
+
+  Decision d(DecisionConfig{}, env);
+  for (int k = 0; k <= 20; ++k) {
+    const double at = 100 + 0.5 * k, front = at + env.arm_front_x_m;
+    std::vector<features::Obstacle> obs;
+    for (auto o : k == 0 ? std::vector<features::Obstacle>{p, q} : std::vector<features::Obstacle>{p}) {
+      o.distance_ahead_m = o.chainage_near_m - front;
+      if (o.distance_ahead_m >= 3) obs.push_back(o);
+    }
+    const Command c = d.update(obs, {true, at, 1.0, 1}, k * kS / 2);
+    EXPECT_GE(pose_clearance(all, env, c.retraction_mm), env.margin_m)
+        << "at " << at << ": arm " << c.retraction_mm[0] << " mm, antenna " << c.retraction_mm[1] << " mm";
   }
 }
 
