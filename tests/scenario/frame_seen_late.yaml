@@ -1,0 +1,15 @@
+# Not in ctest: a known shortfall, kept to reproduce it (tests/scenario/README.md, "no collision").
+# A straight 320 m with more raised objects and cables than the default generator, at 10 km/h, seen by
+# heads F1, F2 and R1:
+#   build/<preset>/bin/tg-risk-study --scenario tests/scenario/frame_seen_late.yaml --heads F1,F2,R1
+# The catenary frame near 124.5 m hangs its drop tube and brace into antenna 2's retraction corridor;
+# their lower part enters the heads' view only about 10 m ahead, too late for the pose that clears it.
+name: frame_seen_late
+tunnel: {section: double_track_default, length_m: 320}
+motion:
+  start_chainage_m: 0
+  time_scale: 1
+  profile:
+    - {to_kmh: 10, accel_m_s2: 0.3}
+odometry: {scale_error: 0.005, pulses_per_m: 200, slip_fraction: 0.02}
+generator: {seed: 21, from_m: 25, to_m: 300, raised_objects_per_km: 60, cables_per_km: 12}
