@@ -313,24 +313,34 @@ TEST(PlanRetraction, ATubeThroughTheAntennaNeedsTheArmOrCannotBeCleared) {
   EXPECT_EQ(s.retraction_mm[0], 1000);
 }
 
+// P at 110 m: a rod hanging to 6.9 m at y 0.45 (the antenna alone goes 330 mm down, under it) and a
+// box at y -0.7, 6.75 m (0.2 m beside the antenna). Q at 115 m: a tube at y 0.2 through the antenna;
+// its plan, P included, swings the antenna 330 mm left, past the rod, and leaves it up. Together the
+// antenna goes down and left, onto the box.
+struct RodBoxTube {
+  envelope::EnvelopeConfig env = mast_and_antenna();
+  features::Obstacle p = tracked(1, -0.3, 10, 110), q = tracked(2, -0.3, 15, 115);
+  std::vector<Eigen::Vector2f> all;  // both profiles
+  RodBoxTube() {
+    env.actuators[0].retract_direction = {-1, 0};
+    env.arm_front_x_m = 0.75;
+    env.arm_rear_x_m = -0.75;
+    for (float z = 6.9f; z <= 7.3f; z += 0.05f) p.profile_yz_m.emplace_back(0.45f, z);
+    p.profile_yz_m.emplace_back(-0.7f, 6.75f);
+    for (float z = 5.0f; z <= 7.6f; z += 0.05f) q.profile_yz_m.emplace_back(0.2f, z);
+    all = p.profile_yz_m;
+    all.insert(all.end(), q.profile_yz_m.begin(), q.profile_yz_m.end());
+  }
+};
+
 // Each obstacle's plan is checked against everything from the arm to the obstacle; the arm holds, per
-// actuator, the largest of the plans. P at 110 m: a rod hanging to 6.9 m at y 0.45 (the antenna alone
-// goes 330 mm down, under it) and a box at y -0.7, 6.75 m (0.2 m beside the antenna). Q at 115 m: a
-// tube at y 0.2 through the antenna; its plan, P included, swings the antenna 330 mm left, past the
-// rod, and leaves it up. Together the antenna goes down and left, onto the box.
+// actuator, the largest of the plans: for P and Q a pose on the box.
 TEST(DecisionRisk, TheCombinedHoldsKeepTheMarginFromEveryHeldObstacle) {
-  auto env = mast_and_antenna();
-  env.actuators[0].retract_direction = {-1, 0};
-  env.arm_front_x_m = 0.75;
-  env.arm_rear_x_m = -0.75;
-  features::Obstacle p = tracked(1, -0.3, 10, 110);
-  for (float z = 6.9f; z <= 7.3f; z += 0.05f) p.profile_yz_m.emplace_back(0.45f, z);
-  p.profile_yz_m.emplace_back(-0.7f, 6.75f);
-  features::Obstacle q = tracked(2, -0.3, 15, 115);
-  for (float z = 5.0f; z <= 7.6f; z += 0.05f) q.profile_yz_m.emplace_back(0.2f, z);
+  const RodBoxTube f;
+  const auto& env = f.env;
+  const auto &p = f.p, &q = f.q;
+  const auto& all = f.all;
   const std::vector<features::Obstacle> both{p, q};
-  std::vector<Eigen::Vector2f> all = p.profile_yz_m;
-  all.insert(all.end(), q.profile_yz_m.begin(), q.profile_yz_m.end());
   // The case: P's plan and the joint plan differ, and their per-actuator maximum hits the box.
   const Plan p_alone = plan_retraction(p.profile_yz_m, env, 0.03, 10, 1000), joint = plan_retraction(all, env, 0.03, 10, 1000);
   ASSERT_TRUE(p_alone.feasible && joint.feasible);
@@ -363,17 +373,10 @@ TEST(DecisionRisk, TheCombinedHoldsKeepTheMarginFromEveryHeldObstacle) {
 // where it lies in the heads' view, so the memory forgets it). Its hold keeps what its plan saw: the
 // joint plan for P's and Q's holds must still pull the arm in, not drop it for P's plan alone.
 TEST(DecisionRisk, AHoldKeepsWhatItsPlanSawWhenTheObstacleIsMissedLater) {
-  auto env = mast_and_antenna();
-  env.actuators[0].retract_direction = {-1, 0};
-  env.arm_front_x_m = 0.75;
-  env.arm_rear_x_m = -0.75;
-  features::Obstacle p = tracked(1, -0.3, 10, 110);
-  for (float z = 6.9f; z <= 7.3f; z += 0.05f) p.profile_yz_m.emplace_back(0.45f, z);
-  p.profile_yz_m.emplace_back(-0.7f, 6.75f);
-  features::Obstacle q = tracked(2, -0.3, 15, 115);
-  for (float z = 5.0f; z <= 7.6f; z += 0.05f) q.profile_yz_m.emplace_back(0.2f, z);
-  std::vector<Eigen::Vector2f> all = p.profile_yz_m;
-  all.insert(all.end(), q.profile_yz_m.begin(), q.profile_yz_m.end());
+  const RodBoxTube f;
+  const auto& env = f.env;
+  const auto &p = f.p, &q = f.q;
+  const auto& all = f.all;
 
   Decision d(DecisionConfig{}, env);
   for (int k = 0; k <= 20; ++k) {
