@@ -284,8 +284,8 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
         Plan plan = plan_retraction(*planned_against, envelope_, margin + config_.clearance_allowance_m, config_.step_mm,
                                     config_.max_retraction_mm);
         // The least retraction may be out of reach before the obstacle is (a catenary frame's brace
-        // seen 9.5 m ahead: the antenna 900 mm to go, 4.5 s, with 3.4 s left); then the pose reached
-        // soonest from where the arm is heading.
+        // seen 9.5 m ahead: the antenna 900 mm to go, 4.5 s at the arm's 0.2 m/s, with 3.4 s left);
+        // then the pose reached soonest from where the arm is heading.
         const double budget_s = a.time_to_reach_s - config_.reaction_s;
         auto travel_s = [&](const Plan& p) {
           return largest_travel_mm(p.retraction_mm, last_command_mm_) * 1e-3 / config_.actuator_speed_m_s;
@@ -366,8 +366,9 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
   bool combined_unclearable = false;
   if (!holds_.empty() && motion.valid) {
     // The holds come from plans made one obstacle at a time, and each actuator takes the largest of
-    // its holds: a pose that no plan checked. One plan retracted antenna 2 fully, another pulled the
-    // arm 650 mm in, and together they put antenna 2 81 mm into a catenary frame's drop. The pose is
+    // its holds: a pose that no plan checked (one obstacle's plan lowers the antenna under a rod,
+    // another's swings the arm aside past it; together they put the antenna onto a box beside it,
+    // tests/unit/risk/decision_risk_test.cpp). The pose is
     // checked against everything remembered where it is held (the arm's span now to the furthest
     // held obstacle) and what each hold's plan saw; when it does not keep the margin, one plan for
     // all of that replaces it. Without the holds' own profiles a catenary frame's brace, seen in one
