@@ -193,6 +193,24 @@ TEST(Tools, ReplayedLogGivesTheSameObstaclesAsTheLiveRun) {
     std::this_thread::sleep_for(500ms);
     EXPECT_EQ(host.stop(), 0);
     echo.stop();
+    // lcm-logger writes from a queue and drops what is still queued when it is stopped: on a fresh
+    // machine (CI, cold disk) the log lacked the run's last second. Stop it once the log has stopped
+    // growing.
+    auto log_size = [&] {
+      std::error_code ec;
+      const auto n = std::filesystem::file_size(log, ec);
+      return ec ? std::uintmax_t{0} : n;
+    };
+    std::uintmax_t last = log_size();
+    test::wait_until(
+        [&] {
+          std::this_thread::sleep_for(200ms);
+          const std::uintmax_t now = log_size();
+          const bool settled = now == last && now > 0;
+          last = now;
+          return settled;
+        },
+        10s);
     logger.stop();
     std::ofstream(live) << echo.out();
   }
