@@ -3,7 +3,7 @@ head_id: F1
 scenario: ../scenarios/generated_10km.yaml
 lidar:
   driver: sim
-  mount: {xyz_m: [1.0, 0.6, 4.5], rpy_deg: [0, -20, 15]}
+  mount: {xyz_m: [1.0, 0.6, 4.5], rpy_deg: [0, -17, 15]}
   sim: {seed: 11}
 odometry:
   driver: sim                  # this head also carries the train's CAN odometry

@@ -3,5 +3,5 @@ head_id: R2
 scenario: ../scenarios/generated_10km.yaml
 lidar:
   driver: sim
-  mount: {xyz_m: [-1.0, 0.6, 4.5], rpy_deg: [0, -20, -165]}
+  mount: {xyz_m: [-1.0, 0.6, 4.5], rpy_deg: [0, -17, -165]}
   sim: {seed: 22}

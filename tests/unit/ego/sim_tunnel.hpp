@@ -60,7 +60,8 @@ class SimTunnel {
   std::vector<std::unique_ptr<sim::SimLidar>> lidars_;
 };
 
-// The demo's head F1 (deploy/config/demo/head-F1.yaml): 4.5 m up, tilted 20 deg up at the vault.
+// A head like the demo's F1 (deploy/config/demo/head-F1.yaml): 4.5 m up, tilted 20 deg up at the vault
+// (the demo's own is tilted 17 deg since 2026-12-17; the ego-motion tests and figures keep this one).
 Eigen::Isometry3d demo_head_f1();
 Eigen::Isometry3d demo_head_f2();
 
