@@ -1,9 +1,10 @@
-# Not in ctest: a known shortfall, kept to reproduce it (tests/scenario/README.md, "no collision").
+# Not in ctest; the case for heads F1 and R1 tilted 17 deg up (tests/scenario/README.md, "no collision").
 # A straight 320 m with more raised objects and cables than the default generator, at 10 km/h, seen by
 # heads F1, F2 and R1:
 #   build/<preset>/bin/tg-risk-study --scenario tests/scenario/frame_seen_late.yaml --heads F1,F2,R1
 # The catenary frame near 124.5 m hangs its drop tube and brace into antenna 2's retraction corridor;
-# their lower part enters the heads' view only about 10 m ahead, too late for the pose that clears it.
+# with F1 tilted 20 deg up their lower part entered its view only 10-16 m ahead, too late for the pose
+# that clears it (-67 mm); tilted 17 deg it is seen from 20 m (58 mm).
 name: frame_seen_late
 tunnel: {section: double_track_default, length_m: 320}
 motion:
