@@ -108,6 +108,9 @@ TEST(Tools, EveryChannelOfARunningSystemDecodesWithTheTypesJar) {
   for (std::string line; std::getline(in, line);) {
     std::smatch m;
     if (!std::regex_match(line, m, verdict_line)) continue;
+    // LCM's UDP multicast provider publishes on LCM_SELF_TEST when an instance starts (its loopback
+    // check): not a message of ours, seen when a process starts within the capture (CI under load).
+    if (m[2] == "LCM_SELF_TEST") continue;
     EXPECT_EQ(m[1], "decoded") << m[2] << ": " << m[3];
     decoded[m[2]] = m[3];
   }
