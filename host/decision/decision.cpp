@@ -30,6 +30,9 @@ double least_clearance(const std::vector<Eigen::Vector2f>& profile, const envelo
   return least;
 }
 
+// A span a plan is checked over reaches this far beyond the obstacles and the arm's faces.
+constexpr double kSpanPad_m = 0.5;
+
 }  // namespace
 
 double pose_clearance(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env,
@@ -225,11 +228,20 @@ void Decision::remember(const std::vector<features::Obstacle>& obstacles, const 
   }
 }
 
+void Decision::append_remembered(double lo_m, double hi_m, std::vector<Eigen::Vector2f>& out) const {
+  for (const auto& m : memory_) {
+    if (m.hi_m < lo_m || m.lo_m > hi_m) continue;
+    out.insert(out.end(), m.profile.begin(), m.profile.end());
+  }
+}
+
 Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motion& motion, int64_t time_ns,
                          const std::vector<features::Obstacle>& blockers) {
   Command cmd;
   remember(obstacles, blockers, motion);
   const double margin = envelope_.margin_m;
+  // A plan keeps the margin and the allowance for the measured clearance's error.
+  const double plan_margin = margin + config_.clearance_allowance_m;
   const double speed = motion.valid ? motion.speed_m_s : 0.0;
   std::vector<Assessment> assessed(obstacles.size());
   std::map<int32_t, int8_t> risk_now;
@@ -269,20 +281,15 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
       if (!o.profile_yz_m.empty()) {
         // Everything the arm will be alongside while it holds this retraction: from where the arm is
         // now to beyond the obstacle (what is seen now and what is remembered, this obstacle included).
-        const double pad = 0.5;
-        double lo = o.chainage_near_m - pad, hi = o.chainage_far_m + pad;
+        double lo = o.chainage_near_m - kSpanPad_m, hi = o.chainage_far_m + kSpanPad_m;
         if (motion.valid) {
-          lo = std::min(lo, motion.chainage_m + envelope_.arm_rear_x_m - pad);
-          hi = std::max(hi, motion.chainage_m + envelope_.arm_front_x_m + pad);
+          lo = std::min(lo, motion.chainage_m + envelope_.arm_rear_x_m - kSpanPad_m);
+          hi = std::max(hi, motion.chainage_m + envelope_.arm_front_x_m + kSpanPad_m);
         }
         auto joint = std::make_shared<std::vector<Eigen::Vector2f>>(o.profile_yz_m);
-        for (const auto& m : memory_) {
-          if (m.hi_m < lo || m.lo_m > hi) continue;
-          joint->insert(joint->end(), m.profile.begin(), m.profile.end());
-        }
+        append_remembered(lo, hi, *joint);
         planned_against = std::move(joint);
-        Plan plan = plan_retraction(*planned_against, envelope_, margin + config_.clearance_allowance_m, config_.step_mm,
-                                    config_.max_retraction_mm);
+        Plan plan = plan_retraction(*planned_against, envelope_, plan_margin, config_.step_mm, config_.max_retraction_mm);
         // The least retraction may be out of reach before the obstacle is (a catenary frame's brace
         // seen 9.5 m ahead: the antenna 900 mm to go, 4.5 s at the arm's 0.2 m/s, with 3.4 s left);
         // then the pose reached soonest from where the arm is heading.
@@ -296,11 +303,11 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
         bool beyond = false;
         for (size_t k = 0; k < envelope_.actuators.size(); ++k) beyond = beyond || plan.retraction_mm[k] > last_command_mm_[k];
         if (plan.feasible && beyond &&
-            pose_clearance(*planned_against, envelope_, last_command_mm_) >= margin + config_.clearance_allowance_m) {
+            pose_clearance(*planned_against, envelope_, last_command_mm_) >= plan_margin) {
           plan.retraction_mm = last_command_mm_;
         } else if (plan.feasible && travel_s(plan) > budget_s) {
-          const Plan quick = quickest_retraction(*planned_against, envelope_, margin + config_.clearance_allowance_m,
-                                                 config_.step_mm, config_.max_retraction_mm, last_command_mm_);
+          const Plan quick = quickest_retraction(*planned_against, envelope_, plan_margin, config_.step_mm,
+                                                 config_.max_retraction_mm, last_command_mm_);
           if (quick.feasible && travel_s(quick) < travel_s(plan)) plan = quick;
         }
         a.clearable = plan.feasible;
@@ -373,17 +380,13 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
     // held obstacle) and what each hold's plan saw; when it does not keep the margin, one plan for
     // all of that replaces it. Without the holds' own profiles a catenary frame's brace, seen in one
     // cycle and missed in the next, was forgotten, and the joint plan undid the retraction it needed.
-    const double pad = 0.5;
-    double lo = motion.chainage_m + envelope_.arm_rear_x_m - pad, hi = motion.chainage_m + envelope_.arm_front_x_m + pad;
+    double lo = motion.chainage_m + envelope_.arm_rear_x_m - kSpanPad_m, hi = motion.chainage_m + envelope_.arm_front_x_m + kSpanPad_m;
     for (const auto& h : holds_) {
-      lo = std::min(lo, h.chainage_lo_m - pad);
-      hi = std::max(hi, h.chainage_hi_m + pad);
+      lo = std::min(lo, h.chainage_lo_m - kSpanPad_m);
+      hi = std::max(hi, h.chainage_hi_m + kSpanPad_m);
     }
     std::vector<Eigen::Vector2f> joint;
-    for (const auto& m : memory_) {
-      if (m.hi_m < lo || m.lo_m > hi) continue;
-      joint.insert(joint.end(), m.profile.begin(), m.profile.end());
-    }
+    append_remembered(lo, hi, joint);
     std::vector<const std::vector<Eigen::Vector2f>*> added;
     for (const auto& h : holds_) {
       const auto* p = h.planned_against.get();
@@ -392,8 +395,7 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
       joint.insert(joint.end(), p->begin(), p->end());
     }
     if (!joint.empty() && pose_clearance(joint, envelope_, cmd.retraction_mm) < margin) {
-      const Plan plan = plan_retraction(joint, envelope_, margin + config_.clearance_allowance_m, config_.step_mm,
-                                        config_.max_retraction_mm);
+      const Plan plan = plan_retraction(joint, envelope_, plan_margin, config_.step_mm, config_.max_retraction_mm);
       if (plan.feasible) {
         cmd.retraction_mm = plan.retraction_mm;
       } else {

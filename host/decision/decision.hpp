@@ -13,8 +13,9 @@
 //    which actuator must move. Where the arm already heads to a pose that clears the obstacle, that
 //    pose is its plan (no travel for another branch of the same clearance); where the least
 //    retraction cannot be reached from there before the obstacle, the pose reached soonest
-//    (quickest_retraction). Each warning obstacle adds a hold on each actuator its plan moves; a hold only grows, and is released once the arm has passed the obstacle (track-fixed,
-//    by chainage: the obstacle lies wholly behind the arm's trailing face in the direction of travel)
+//    (quickest_retraction). Each warning obstacle adds a hold on each actuator its plan moves; a
+//    hold only grows, and is released once the arm has passed the obstacle (track-fixed, by
+//    chainage: the obstacle lies wholly behind the arm's trailing face in the direction of travel)
 //    and min_hold_s has elapsed. Holds survive a reversal: the arm must pass the obstacle again.
 //    Each actuator takes the largest of its holds, a pose no single plan checked: it is posed against
 //    every remembered profile from the arm to the furthest held obstacle and what each hold's plan
@@ -149,6 +150,8 @@ class Decision {
   // profiles of obstacles and blockers until the arm has passed them.
   void remember(const std::vector<features::Obstacle>& obstacles, const std::vector<features::Obstacle>& blockers,
                 const Motion& motion);
+  // Appends the profiles remembered between these chainages (any overlap).
+  void append_remembered(double lo_m, double hi_m, std::vector<Eigen::Vector2f>& out) const;
 
   struct Remembered {
     double lo_m, hi_m;                      // chainage span
