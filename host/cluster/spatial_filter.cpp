@@ -268,9 +268,17 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     const double grow_proud = std::min(seed_proud, std::max(cfg.grow_sigmas * sigma_m, cfg.min_grow_m));
     const double edge = monitor ? cfg.lining_window_m : band_edge;
     const double slack = z.exact ? 0.0 : envelope::SweptEnvelope::kGridError_m;
-    const bool maybe_seed = z.clearance_m < edge + slack;
-    // Not a seed, and not standing out enough to support one: most points end here.
-    if (!maybe_seed && lining_m - z.clearance_m < grow_proud - slack) continue;
+    // Neither inside the inflated envelope nor standing out of the lining enough to support a cluster,
+    // whatever the exact distance (the grid's is within slack of it): most points end here, and the
+    // exact distance (a quarter of a microsecond) is left for the few that may be candidates.
+    const bool maybe_intrusion = !monitor && z.clearance_m - slack < margin;
+    if (!maybe_intrusion && lining_m - z.clearance_m < grow_proud - slack) {
+      if (z.clearance_m < edge) {
+        ++r.band_points;
+        if (!lining_known) ++r.fallback_points;
+      }
+      continue;
+    }
     double distance = z.clearance_m;
     if (!z.exact) {
       distance = env.exact({z.y_m, z.z_m}).distance_m;

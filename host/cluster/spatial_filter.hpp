@@ -64,10 +64,10 @@ struct FilterResult {
   int64_t support_points = 0;
   int64_t intrusion_points = 0;
   int64_t proud_points = 0;
-  int64_t band_points = 0;            // in the band (margin .. band), proud or not
+  int64_t band_points = 0;            // in the band (margin .. band), proud or not (by the grid clearance when not proud)
   int64_t lining_cells = 0;           // cells with enough points to model the lining
   int64_t fallback_points = 0;        // band points judged against the nominal lining
-  int64_t refined_points = 0;         // grid clearances replaced by exact ones (near the band's edge)
+  int64_t refined_points = 0;         // grid clearances replaced by exact ones (the points that may be candidates)
 };
 
 // zone: the sweep's points (watch distance >= band). band_m: the monitoring band (plain envelope).

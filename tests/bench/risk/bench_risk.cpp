@@ -167,6 +167,10 @@ int main(int argc, char** argv) {
   std::printf("  clustering all %zu watched points: ours %.3f, PCL %.3f  -> PCL / ours = %.1fx (clusters: %zu vs %zu, %s)\n",
               zone_points, zo.median_ms, zp.median_ms, zp.median_ms / std::max(1e-6, zo.median_ms), zone_ours_sizes.size(),
               zone_pcl_sizes.size(), zone_ours_sizes == zone_pcl_sizes ? "same sizes" : "DIFFERENT sizes");
+  std::printf("  sweep: %lld points, %lld ahead, %lld watched, %lld in the corridors; filter: %zu candidates, %lld refined\n",
+              static_cast<long long>(last.sweep.points), static_cast<long long>(last.sweep.ahead),
+              static_cast<long long>(last.sweep.watched), static_cast<long long>(last.sweep.corridor), last.filter.candidates.size(),
+              static_cast<long long>(last.filter.refined_points));
   std::printf("  obstacles: ours %zu, PCL clusters %zu\n", last.obstacles.size(), pcl_last.size());
   for (const auto& o : last.obstacles) {
     std::printf("    %5.2f m ahead  actuator %d  clearance %+5.0f mm  %4d points  box %.0f x %.0f x %.0f mm  %.1f cm3  class %d\n",
