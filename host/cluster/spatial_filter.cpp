@@ -154,7 +154,6 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     bool done;
   };
   std::vector<Stat> stat(n_cells, Stat{0, 0, 0, 0, false});
-  std::vector<float> dev;
   auto cell_stat = [&](size_t c) -> const Stat& {
     Stat& st = stat[c];
     if (st.done) return st;
@@ -164,10 +163,10 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     float* v = values.data() + b;
     std::nth_element(v, v + n / 2, v + n);
     st.median_m = v[n / 2];
-    dev.assign(v, v + n);
-    for (auto& x : dev) x = std::abs(x - st.median_m);
-    std::nth_element(dev.begin(), dev.begin() + n / 2, dev.end());
-    st.sigma_m = 1.4826f * dev[n / 2];
+    // The cell's values are not needed again: their deviations replace them.
+    for (float* x = v; x != v + n; ++x) *x = std::abs(*x - st.median_m);
+    std::nth_element(v, v + n / 2, v + n);
+    st.sigma_m = 1.4826f * v[n / 2];
     st.s_m = static_cast<float>(sum_s[c] / n);
     st.u_m = static_cast<float>(sum_u[c] / n);
     ++r.lining_cells;
