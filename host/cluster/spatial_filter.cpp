@@ -11,12 +11,18 @@ namespace tg::cluster {
 namespace {
 
 // The lining near a cell: a plane c = c0 + ds * (s - s0) + du * (u - u0) through its neighbours.
+// The plane is not extrapolated beyond the medians it was fitted through (lo_m .. hi_m): at the zone's
+// ends a neighbourhood has two rows along the track, a plane through two rows fits a step between them
+// exactly, and its slope carried the lining past every cell's median. Beside a catenary frame's plate
+// (0.25 m along the track, filling the next row across) the lining at the zone's near edge came out
+// 0.12-0.14 m where it lay at 0.10 m, and the lining stood "proud" of itself (a false detection).
 struct Lining {
   double c0_m = 0, ds = 0, du = 0, s0_m = 0, u0_m = 0;
+  double lo_m = -INFINITY, hi_m = INFINITY;
   double sigma_m = 0;
   bool known = false;
   bool computed = false;
-  double at(double s_m, double u_m) const { return c0_m + ds * (s_m - s0_m) + du * (u_m - u0_m); }
+  double at(double s_m, double u_m) const { return std::clamp(c0_m + ds * (s_m - s0_m) + du * (u_m - u0_m), lo_m, hi_m); }
 };
 
 struct Sample {
@@ -224,7 +230,9 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     std::nth_element(sigmas.begin(), sigmas.begin() + static_cast<long>(sigmas.size() / 2), sigmas.end());
     const double sigma = sigmas[sigmas.size() / 2];
     const double s0 = z.s_m;
-    l = {meds[meds.size() / 2], 0, 0, s0, u0, sigma, true, true};
+    l = {meds[meds.size() / 2], 0, 0, s0, u0};
+    l.sigma_m = sigma;
+    l.known = l.computed = true;
     double c0, gs, gu;
     if (samples.size() >= 4 && fit_plane(samples, s0, u0, &c0, &gs, &gu)) {
       const double tol = std::max(3.0 * sigma, cfg.min_proud_m);
@@ -235,7 +243,18 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
           ++dropped;
         }
       }
-      if (dropped == 0 || fit_plane(samples, s0, u0, &c0, &gs, &gu)) l = {c0, gs, gu, s0, u0, sigma, true, true};
+      if (dropped == 0 || fit_plane(samples, s0, u0, &c0, &gs, &gu)) {
+        l.c0_m = c0;
+        l.ds = gs;
+        l.du = gu;
+        l.lo_m = INFINITY;
+        l.hi_m = -INFINITY;
+        for (const auto& x : samples) {
+          if (!x.used) continue;
+          l.lo_m = std::min(l.lo_m, x.c);
+          l.hi_m = std::max(l.hi_m, x.c);
+        }
+      }
     }
     return l;
   };

@@ -104,5 +104,47 @@ TEST(SpatialFilter, LiningJustBeyondTheMarginIsNotAnIntrusionWhereverItsNoiseRea
   }
 }
 
+
+TEST(SpatialFilter, TheLiningAtTheZonesEndIsNotCarriedPastItsCellsByAStepInTheNextRow) {
+  // At the zone's near edge a cell's neighbourhood has two rows along the track. Beside a catenary
+  // frame a plate filled the next row across; a plane through the two rows fits that step exactly,
+  // and its slope carried the lining 20-40 mm beyond where it lay, so the lining stood "proud" of
+  // its own model: a false detection 3 m ahead. Here the lining lies 70 mm from antenna 2 (inside
+  // the band) and a plate 5 mm from it fills the second row (3.5-4.0 m ahead); zone points are made
+  // directly, with exact clearances and a little noise.
+  const auto env_cfg = risk_test::demo_envelope();
+  envelope::SweptEnvelope env(env_cfg);
+  const double near = env_cfg.zone_near_m, front = env_cfg.arm_front_x_m;
+  const double u0 = 0.3 * env.perimeter_m(2);
+  uint64_t state = 12345;
+  auto noise_m = [&state] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>((state >> 33) % 1001) * 1e-5 - 0.005;  // +-5 mm
+  };
+  std::vector<envelope::ZonePoint> zone;
+  for (double ahead = near + 0.005; ahead < near + 1.5; ahead += 0.02) {
+    for (double u = u0; u < u0 + 0.4; u += 0.01) {
+      const bool plate = ahead >= near + 0.5 && ahead < near + 1.0;
+      const double clearance = (plate ? 0.005 : 0.070) + noise_m();
+      zone.push_back({static_cast<uint32_t>(zone.size()), 1, 2, 0, true, static_cast<float>(front + ahead), static_cast<float>(ahead),
+                      0.0f, 0.0f, static_cast<float>(clearance), static_cast<float>(u)});
+    }
+  }
+  const FilterConfig cfg;
+  const auto r = spatial_filter(zone, env, env_cfg.monitor_band_m, cfg);
+  int plate_seeds = 0, lining_seeds = 0;
+  for (const auto& c : r.candidates) {
+    if (!c.seed) continue;
+    const auto& z = zone[c.zone_index];
+    (z.ahead_m >= near + 0.5 && z.ahead_m < near + 1.0 ? plate_seeds : lining_seeds)++;
+    if (z.ahead_m < near + 0.5) {
+      EXPECT_LT(c.proud_m, cfg.min_proud_m) << "lining point " << z.ahead_m << " m ahead: its lining model " << c.lining_clearance_m
+                                            << " m, the lining itself " << z.clearance_m << " m";
+    }
+  }
+  EXPECT_GT(plate_seeds, 100) << "the plate is inside the inflated envelope";
+  EXPECT_EQ(lining_seeds, 0);
+}
+
 }  // namespace
 }  // namespace tg::cluster
