@@ -104,7 +104,6 @@ TEST(SpatialFilter, LiningJustBeyondTheMarginIsNotAnIntrusionWhereverItsNoiseRea
   }
 }
 
-
 TEST(SpatialFilter, TheLiningAtTheZonesEndIsNotCarriedPastItsCellsByAStepInTheNextRow) {
   // At the zone's near edge a cell's neighbourhood has two rows along the track. Beside a catenary
   // frame a plate filled the next row across; a plane through the two rows fits that step exactly,
@@ -121,11 +120,11 @@ TEST(SpatialFilter, TheLiningAtTheZonesEndIsNotCarriedPastItsCellsByAStepInTheNe
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;
     return static_cast<double>((state >> 33) % 1001) * 1e-5 - 0.005;  // +-5 mm
   };
+  auto on_plate = [near](double ahead_m) { return ahead_m >= near + 0.5 && ahead_m < near + 1.0; };
   std::vector<envelope::ZonePoint> zone;
   for (double ahead = near + 0.005; ahead < near + 1.5; ahead += 0.02) {
     for (double u = u0; u < u0 + 0.4; u += 0.01) {
-      const bool plate = ahead >= near + 0.5 && ahead < near + 1.0;
-      const double clearance = (plate ? 0.005 : 0.070) + noise_m();
+      const double clearance = (on_plate(ahead) ? 0.005 : 0.070) + noise_m();
       zone.push_back({static_cast<uint32_t>(zone.size()), 1, 2, 0, true, static_cast<float>(front + ahead), static_cast<float>(ahead),
                       0.0f, 0.0f, static_cast<float>(clearance), static_cast<float>(u)});
     }
@@ -136,7 +135,7 @@ TEST(SpatialFilter, TheLiningAtTheZonesEndIsNotCarriedPastItsCellsByAStepInTheNe
   for (const auto& c : r.candidates) {
     if (!c.seed) continue;
     const auto& z = zone[c.zone_index];
-    (z.ahead_m >= near + 0.5 && z.ahead_m < near + 1.0 ? plate_seeds : lining_seeds)++;
+    (on_plate(z.ahead_m) ? plate_seeds : lining_seeds)++;
     if (z.ahead_m < near + 0.5) {
       EXPECT_LT(c.proud_m, cfg.min_proud_m) << "lining point " << z.ahead_m << " m ahead: its lining model " << c.lining_clearance_m
                                             << " m, the lining itself " << z.clearance_m << " m";
