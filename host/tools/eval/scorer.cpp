@@ -10,6 +10,7 @@
 #include <map>
 #include <numeric>
 #include <optional>
+#include <set>
 
 #include "firmware/sim/alignment.hpp"
 
@@ -141,6 +142,7 @@ Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cf
 
   // Per obstacle: when it entered the zone, and the least clearance of the arm when alongside it.
   std::map<int32_t, ObstacleScore> scores;
+  std::set<int32_t> entered;  // the part that matters came within the far edge
   for (size_t k = 0; k < truth.samples.size(); ++k) {
     const auto& s = truth.samples[k];
     double least_at_arm = INFINITY;
@@ -169,10 +171,11 @@ Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cf
       // Entering the zone: when the part that matters (for an obstacle that must be warned, the part
       // that intrudes; else its nearest point) first comes within the far edge, between two samples.
       auto sc = scores.find(o.id);
-      if (sc != scores.end() && sc->second.entered_zone_ns == 0) {
+      if (sc != scores.end() && !entered.count(o.id)) {
         const bool threat = sc->second.expected_warning;
         const double d = threat ? o.threat_ahead_m : o.distance_ahead_m;
         if (d <= h.zone_far_m) {
+          entered.insert(o.id);
           sc->second.entered_zone_ns = s.t_ns;
           if (k > 0) {
             for (const auto& p : truth.samples[k - 1].obstacles) {
@@ -191,6 +194,12 @@ Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cf
     }
     if (std::isfinite(least_at_arm)) out.arm_clearance.emplace_back(s.chainage_m, least_at_arm);
   }
+  // An obstacle must be warned once its intruding part has come within the zone's far edge. One that
+  // entered the zone by a part that does not intrude (an anchor section's wires at running height,
+  // 20 m before the anchor) while the train stopped or reversed before the anchor came within 20 m
+  // was owed no warning: it is a detection, like any other obstacle in the zone.
+  for (auto& [id, sc] : scores)
+    if (sc.expected_warning && !entered.count(id)) sc.expected_warning = false;
 
   // Match every report of every cycle to the geometry its centroid lies on.
   std::vector<const tg::obstacle_list*> lists;

@@ -45,7 +45,8 @@ struct ObstacleScore {
   double width_m = 0, protrusion_m = 0, clearance_working_m = 0, volume_m3 = 0;
   bool in_detection_width = false, compact = false, recess = false;
   bool expected_detection = false;      // a raised object or cable the requirement covers
-  bool expected_warning = false;        // intrudes into the inflated envelope by at least intrusion_m
+  bool expected_warning = false;        // intrudes into the inflated envelope by at least intrusion_m, and that
+                                        // part came within the zone's far edge
   int64_t entered_zone_ns = 0;          // when the part that matters came within the zone's far edge (for one that must
                                         // be warned: its intruding part; else its nearest point)
   int reports = 0;                      // reports matched to it while it was in the zone
