@@ -43,7 +43,13 @@ HostConfig parse_host_config(config::Node& root) {
     c.pipeline.track_curvature_per_m = t->number("curvature_per_m", {-0.1, 0.1, "1/m"}, 0.0);
     t->finish();
   }
-  if (auto s = root.optional_map("safety")) c.safety = safety::parse_safety_config(*s);
+  if (auto s = root.optional_map("safety")) {
+    // The view ahead is judged where the sweep counts it (pipeline::DetectionConfig); parse_safety_config
+    // finishes the node, so it is read first.
+    c.pipeline.detection.min_view_points =
+        static_cast<int>(s->integer("min_view_points", {0, 1'000'000, "points (0: not checked)"}, c.pipeline.detection.min_view_points));
+    c.safety = safety::parse_safety_config(*s);
+  }
   if (auto m = root.optional_map("modbus")) {
     c.modbus_enabled = m->boolean("enabled", true);
     // parse_modbus_config finishes the node, so the flag is read first.

@@ -26,6 +26,15 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
     d.problem = "dense map has " + std::to_string(d.sweep.non_finite) + " non-finite point(s)";
     return d;
   }
+  // Nothing near the envelope ahead while the train moves is not an empty path: nobody looked. At a
+  // standstill nothing approaches (both ends are swept, and either may show nothing).
+  if (path.direction != 0 && d.sweep.watched < cfg.min_view_points) {
+    const char* end = path.direction > 0 ? "A" : "B";
+    d.problem = "no view ahead of end " + std::string(end) + ": " + std::to_string(d.sweep.watched) +
+                " dense-map points near the envelope ahead of it while moving (at least " + std::to_string(cfg.min_view_points) +
+                " expected, safety.min_view_points): are heads with end " + end + " configured, running and unobstructed?";
+    return d;
+  }
   // 2. Spatial filter: inside the inflated envelope, or standing proud of the lining in the band
   // (seeds); standing out of the lining less clearly (support: an object's lower part).
   d.filter = cluster::spatial_filter(ws.zone, env, band_m, cfg.filter);

@@ -19,6 +19,10 @@ struct DetectionConfig {
   cluster::FilterConfig filter;
   cluster::ClusterConfig cluster;
   features::FeatureConfig features;
+  // Moving, fewer points than this near the envelope ahead of the leading end is no view, not a clear
+  // path: no head at that end, or its heads blinded or looking elsewhere (safety.min_view_points; the
+  // lining alone gives 70,000-150,000 there). 0: not checked.
+  int min_view_points = 2000;
 };
 
 struct Detection {
@@ -29,7 +33,7 @@ struct Detection {
   // What lies in the actuators' retraction corridors (clusters of corridor points): not intruding, but
   // a retraction must not run into it (profile and chainage span only).
   std::vector<features::Obstacle> blockers;
-  std::string problem;                        // why the map cannot be trusted ("" when it can)
+  std::string problem;                        // why the map cannot be trusted, or shows nothing ahead ("" when it can)
 };
 
 // Buffers reused across cycles (no allocation in the steady state).

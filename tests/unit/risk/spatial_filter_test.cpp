@@ -34,6 +34,30 @@ TEST(SpatialFilter, CleanLiningGivesNoObstacle) {
   }
 }
 
+// Heads that all look back from end B see nothing ahead of end A: a train moving with end A leading
+// has no view, and an empty zone must not pass for a clear path. The same map with end B leading, or
+// at a standstill, is a view.
+TEST(Detection, MovingWithNoViewAheadOfTheLeadingEndIsAProblemNotAClearPath) {
+  SceneConfig scene;
+  scene.heads = {risk_test::Head{{-1.0, 0.6, 4.5}, 20, 180}, risk_test::Head{{-1.0, -0.6, 4.5}, 42, 180}};
+  envelope::SweptEnvelope env(risk_test::demo_envelope());
+  const auto map = risk_test::make_dense_map(scene);
+  pipeline::DetectionWorkspace ws;
+  const pipeline::DetectionConfig cfg;
+  const auto blind = pipeline::detect_obstacles(map, env, {1, 0.0}, 100.0, cfg, ws);
+  EXPECT_LT(blind.sweep.watched, cfg.min_view_points);
+  EXPECT_NE(blind.problem.find("no view ahead of end A"), std::string::npos) << blind.problem;
+  EXPECT_NE(blind.problem.find("safety.min_view_points"), std::string::npos) << blind.problem;
+  EXPECT_TRUE(blind.obstacles.empty());
+  const auto seen = pipeline::detect_obstacles(map, env, {-1, 0.0}, 100.0, cfg, ws);
+  EXPECT_GT(seen.sweep.watched, 10 * cfg.min_view_points);
+  EXPECT_EQ(seen.problem, "");
+  EXPECT_EQ(pipeline::detect_obstacles(map, env, {0, 0.0}, 100.0, cfg, ws).problem, "");
+  pipeline::DetectionConfig unchecked = cfg;
+  unchecked.min_view_points = 0;
+  EXPECT_EQ(pipeline::detect_obstacles(map, env, {1, 0.0}, 100.0, unchecked, ws).problem, "");
+}
+
 TEST(SpatialFilter, FixedBandAloneWouldRaiseAlarmsOnLiningNoise) {
   // Why the lining model: without it (everything in the band a candidate) the clean tunnel is full
   // of "obstacles".
