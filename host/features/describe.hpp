@@ -66,7 +66,9 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
 // or an anchor section when its height above the lining changes by more than `slope` per metre, and
 // each fragment takes that class (chain_gap_m 0: never). A catenary frame far ahead is a few wide
 // fragments side by side across the section at one chainage, each alone like a bracket: a group of
-// them spread over more than 0.5 m of the section is a frame. Only the class changes: what the
+// them spread over more than 0.5 m of the section is a frame, and so is a "raised object" of any width
+// beside a frame (its span along the track within 0.15 m of the frame's, within 1.2 m across: the
+// end of a thin tube). Only the class changes: what the
 // decision uses (clearances, profiles, spans) stays as each fragment's own.
 void classify_chains(std::vector<Obstacle>& obstacles, const FeatureConfig& config);
 

@@ -190,6 +190,21 @@ TEST(Class, PartsOfACatenaryFrameSideBySideAcrossTheSectionAreAFrame) {
   EXPECT_EQ(obs[3].obstacle_class, kRaised);
 }
 
+TEST(Class, ThinFragmentsBesideAFrameAreItsPartsAndABoltFurtherOnIsNot) {
+  // A frame's tube seen end-on far ahead is a thin fragment, too thin to join the wide parts side by
+  // side; beside a frame (its span along the track within 0.15 m, within 1.2 m across) it is a part of
+  // it. A thin bolt 0.5 m further along, or 2 m away across the section, stays a bolt.
+  std::vector<Obstacle> obs;
+  for (int k = 0; k < 3; ++k) obs.push_back(fragment(140.0 + 0.02 * k, 0.12, -0.7 + 0.9 * k, 7.8 - 0.1 * k, 0.06, 0.12));
+  obs.push_back(fragment(140.05, 0.04, 0.6, 7.6, 0.012, 0.10));   // a tube's end, beside the frame
+  obs.push_back(fragment(140.65, 0.03, 0.6, 7.6, 0.012, 0.10));   // a bolt 0.5 m beyond it
+  obs.push_back(fragment(140.05, 0.03, -2.7, 6.9, 0.012, 0.10));  // a bolt 2 m across
+  classify_chains(obs, FeatureConfig{});
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(obs[static_cast<size_t>(k)].obstacle_class, kFrame) << k;
+  EXPECT_EQ(obs[4].obstacle_class, kRaised);
+  EXPECT_EQ(obs[5].obstacle_class, kRaised);
+}
+
 TEST(Shadow, BlendedReturnsBeyondABoltJoinItAndEverythingElseStaysAsItWas) {
   // A bolt 100 mm proud at 120.00-120.03 m; 0.2 m beyond it a cluster of its blends (nearer the lining,
   // so less proud and further from the envelope); a second, taller bolt 0.3 m beyond; a cluster beyond
