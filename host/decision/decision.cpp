@@ -48,6 +48,22 @@ double pose_clearance(const std::vector<Eigen::Vector2f>& profile, const envelop
   return least;
 }
 
+double path_clearance(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env,
+                      const std::array<int32_t, 4>& from_mm, const std::array<int32_t, 4>& to_mm, int step_mm) {
+  const int32_t travel = largest_travel_mm(from_mm, to_mm);
+  const int32_t step = std::max(1, step_mm);
+  double least = pose_clearance(profile, env, from_mm);
+  for (int32_t d = std::min(step, travel); d > 0; d = d == travel ? 0 : std::min(travel, d + step)) {
+    std::array<int32_t, 4> pose = from_mm;
+    for (size_t k = 0; k < pose.size(); ++k) {
+      const int32_t delta = to_mm[k] - from_mm[k];
+      pose[k] = from_mm[k] + (delta >= 0 ? std::min(d, delta) : -std::min(d, -delta));
+    }
+    least = std::min(least, pose_clearance(profile, env, pose));
+  }
+  return least;
+}
+
 namespace {
 
 // A profile and an arm: each antenna's smallest clearing retraction with the arm at r0 (and, asked
@@ -407,6 +423,34 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
     }
   }
 
+  // The way to the command from where the arm is must not lie across what is alongside the arm (its
+  // span). What lies ahead is the plans' concern: they pose the arm before it arrives, and a part
+  // ahead counted as alongside for the whole of the way made every retraction towards it "blocked".
+  bool way_blocked = false, lowering_waits = false;
+  const std::array<int32_t, 4> from = reported_mm_.value_or(last_command_mm_);
+  if (motion.valid && cmd.retraction_mm != from) {
+    const double lo = motion.chainage_m + envelope_.arm_rear_x_m - kSpanPad_m, hi = motion.chainage_m + envelope_.arm_front_x_m + kSpanPad_m;
+    std::vector<Eigen::Vector2f> alongside;
+    append_remembered(lo, hi, alongside);
+    // Worse than both ends and than the margin: only the moving meets it.
+    auto blocked = [&](const std::array<int32_t, 4>& a, const std::array<int32_t, 4>& b) {
+      const double ends = std::min({margin, pose_clearance(alongside, envelope_, a), pose_clearance(alongside, envelope_, b)});
+      return path_clearance(alongside, envelope_, a, b, config_.step_mm) < ends - 1e-6;
+    };
+    if (!alongside.empty() && blocked(from, cmd.retraction_mm)) {
+      // Retract first, lower later (the next cycles lower what the way then allows).
+      std::array<int32_t, 4> first = from;
+      for (size_t k = 0; k < first.size(); ++k) first[k] = std::max(from[k], cmd.retraction_mm[k]);
+      if (!blocked(from, first)) {
+        lowering_waits = first != cmd.retraction_mm;
+        cmd.retraction_mm = first;
+      } else {
+        way_blocked = true;
+        cmd.risk_level = tg::obstacle::RISK_ALARM;
+      }
+    }
+  }
+
   const int urgent = cmd.urgent_index();
   if (urgent >= 0 && obstacles[static_cast<size_t>(urgent)].risk_level >= tg::obstacle::RISK_WARNING) {
     const auto& o = obstacles[static_cast<size_t>(urgent)];
@@ -421,6 +465,8 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
     cmd.reason = "holding retraction until the arm has passed " + std::to_string(holds_.size()) + " obstacle(s)";
   }
   if (combined_unclearable) cmd.reason += " (ALARM: no retraction clears all held obstacles together)";
+  if (way_blocked) cmd.reason += " (ALARM: something alongside the arm lies across its way to this pose)";
+  if (lowering_waits) cmd.reason += (cmd.reason.empty() ? "" : " ") + std::string("(lowering waits: something alongside the arm lies across the way)");
   last_command_mm_ = cmd.retraction_mm;
   return cmd;
 }

@@ -21,6 +21,11 @@
 //    every remembered profile from the arm to the furthest held obstacle and what each hold's plan
 //    was made against, and where it does not keep the margin one plan for all of them replaces it
 //    (none: everything retracted, alarm).
+//  - The way there: the poses the actuators pass through from where the arm is to the command are
+//    checked against what is alongside the arm meanwhile; where the way is worse than both ends and
+//    than the margin, the actuators that retract move first and those that lower wait (the arm does
+//    not lower through a wire or a tube that its retracted antenna passed clear of); where even that
+//    is not clear, the alarm.
 //  - One decision per direction of travel: the most urgent obstacle ahead of each end.
 // Stateful, but time and motion are inputs: replaying the same inputs gives the same commands.
 #pragma once
@@ -29,6 +34,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -130,6 +136,12 @@ Plan quickest_retraction(const std::vector<Eigen::Vector2f>& profile_yz_m, const
                          double margin_m, int step_mm, int max_mm, const std::array<int32_t, 4>& from_mm);
 // The largest travel of any actuator between two poses.
 int32_t largest_travel_mm(const std::array<int32_t, 4>& a, const std::array<int32_t, 4>& b);
+// Least signed distance of a profile to the contours over the way from one pose to another, the
+// actuators moving at once at one speed (each stops at its target), sampled every step_mm of travel:
+// both poses and what lies between. A contour that only the moving sweeps over a point (a wire or a
+// tube between where an antenna is and where it goes) is clear at either end.
+double path_clearance(const std::vector<Eigen::Vector2f>& profile_yz_m, const envelope::EnvelopeConfig& envelope,
+                      const std::array<int32_t, 4>& from_mm, const std::array<int32_t, 4>& to_mm, int step_mm);
 
 class Decision {
  public:
@@ -141,6 +153,8 @@ class Decision {
   // when they were still in view.
   Command update(std::vector<features::Obstacle>& obstacles, const Motion& motion, int64_t time_ns,
                  const std::vector<features::Obstacle>& blockers = {});
+  // Where the arm is (arm_state), for the way to the next command; until it is set, the last command.
+  void set_reported_retraction_mm(const std::array<int32_t, 4>& retraction_mm) { reported_mm_ = retraction_mm; }
   size_t active_holds() const { return holds_.size(); }
   const DecisionConfig& config() const { return config_; }
 
@@ -162,6 +176,7 @@ class Decision {
   std::vector<HoldState> holds_;
   std::vector<Remembered> memory_;
   std::array<int32_t, 4> last_command_mm_{};  // where the arm is heading (the last command)
+  std::optional<std::array<int32_t, 4>> reported_mm_;  // where it is
   std::map<int32_t, int8_t> track_risk_;  // last risk of each tracked obstacle, for the hysteresis
   struct Sightings {
     int cycles = 0;

@@ -119,6 +119,7 @@ CycleOutput Pipeline::process(const CycleInput& in) {
   out.obstacles = std::move(detection.obstacles);
   tracker_.update(out.obstacles, in.time_ns);
   // 10. Decision: risk levels, the retraction that restores clearance + margin, held until passed.
+  decision_.set_reported_retraction_mm(in.retraction_mm);
   out.command = decision_.update(out.obstacles, in.motion, in.time_ns, detection.blockers);
   return out;
 }

@@ -392,6 +392,42 @@ TEST(DecisionRisk, AHoldKeepsWhatItsPlanSawWhenTheObstacleIsMissedLater) {
   }
 }
 
+// A wire alongside the arm between where the retracted antenna is and where it works: clear of the
+// antenna at either pose, but lowering the antenna back sweeps it through the wire. The antenna of
+// two_actuators() is a triangle 0.1 m deep at y 0.1 (z 2.0-2.1 at work); retracted 400 mm it is at
+// z 1.6-1.7 there, and the wire at (0.1, 1.85) lies 0.15 m from either.
+TEST(PlanRetraction, ThePathBetweenTwoClearPosesCanCrossWhatNeitherTouches) {
+  const auto env = two_actuators();
+  const std::vector<Eigen::Vector2f> wire{{0.1f, 1.85f}};
+  EXPECT_GT(pose_clearance(wire, env, {0, 400, 0, 0}), 0.10);
+  EXPECT_GT(pose_clearance(wire, env, {0, 0, 0, 0}), 0.10);
+  EXPECT_LT(path_clearance(wire, env, {0, 400, 0, 0}, {0, 0, 0, 0}, 10), 0.0);
+  EXPECT_NEAR(path_clearance(wire, env, {0, 400, 0, 0}, {0, 600, 0, 0}, 10), pose_clearance(wire, env, {0, 400, 0, 0}), 1e-9);
+}
+
+TEST(DecisionRisk, TheArmDoesNotLowerThroughAWireAlongsideItAndLowersOnceItIsPassed) {
+  Decision d(DecisionConfig{}, two_actuators());
+  // An obstacle at 110 m needs antenna_1 400 mm down; a wire further on (110.5-112 m) lies between
+  // the retracted antenna and its working pose.
+  std::vector<features::Obstacle> obs{tracked(3, -0.37, 10, 110)};
+  features::Obstacle wire = tracked(4, 0.5, 10.5, 110.5);
+  wire.chainage_far_m = 112.0;
+  wire.profile_yz_m = {{0.1f, 1.85f}};
+  const std::vector<features::Obstacle> blockers{wire};
+  d.set_reported_retraction_mm({0, 0, 0, 0});
+  EXPECT_EQ(d.update(obs, {true, 100, 1.389, 1}, 0, blockers).retraction_mm[1], 400);
+  // The obstacle is passed and its hold has lasted; the wire is alongside the arm (110.75-112.25 m).
+  std::vector<features::Obstacle> none;
+  d.set_reported_retraction_mm({0, 400, 0, 0});
+  const Command held = d.update(none, {true, 111.5, 1.389, 1}, 5 * kS);
+  EXPECT_EQ(d.active_holds(), 0u);
+  EXPECT_EQ(held.retraction_mm[1], 400) << held.reason;
+  EXPECT_LT(held.risk_level, +tg::obstacle::RISK_ALARM);
+  EXPECT_NE(held.reason.find("lowering waits"), std::string::npos) << held.reason;
+  // Past the wire: back to work.
+  EXPECT_EQ(d.update(none, {true, 114.0, 1.389, 1}, 7 * kS).retraction_mm[1], 0);
+}
+
 TEST(DecisionLogTest, EveryDecisionIsALineWithItsInputs) {
   const std::string path = ::testing::TempDir() + "/decisions.jsonl";
   std::remove(path.c_str());
