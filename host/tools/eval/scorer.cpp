@@ -174,7 +174,9 @@ Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cf
       if (sc != scores.end() && !entered.count(o.id)) {
         const bool threat = sc->second.expected_warning;
         const double d = threat ? o.threat_ahead_m : o.distance_ahead_m;
-        if (d <= h.zone_far_m) {
+        // Within the far edge and not behind the arm's trailing face: after a reversal what the train
+        // stopped short of lies behind it ("ahead" of the new leading end is negative).
+        if (d <= h.zone_far_m && d >= h.arm_rear_x_m - h.arm_front_x_m) {
           entered.insert(o.id);
           sc->second.entered_zone_ns = s.t_ns;
           if (k > 0) {

@@ -258,8 +258,8 @@ TEST(Scorer, ClearanceOfAnObstacleReportedInPartsIsTheLeastOfItsParts) {
 }
 
 // An anchor section enters the zone by its wires at running height, 20 m before the anchor that
-// intrudes. A train that stops (here: the run ends) before the anchor comes within 20 m owed it no
-// warning; one that runs on until it does must have warned.
+// intrudes. A train that stops (here: the run ends) or reverses before the anchor comes within 20 m
+// owed it no warning; one that runs on until it does must have warned.
 TEST(Scorer, AnObstacleIsOwedAWarningOnlyOnceItsIntrudingPartIsWithinTheZone) {
   sim::AnchorSpec spec;
   spec.from_chainage_m = 30;
@@ -272,17 +272,18 @@ TEST(Scorer, AnObstacleIsOwedAWarningOnlyOnceItsIntrudingPartIsWithinTheZone) {
   m.speed_m_s = 2.0;
   const auto env = demo_envelope();
   TruthModel model(world, m, env);
-  auto score_until = [&](int64_t end_ns) {
+  auto score_until = [&](int64_t end_ns, TruthModel& truth, const sim::ConstantSpeedMotion& motion) {
     TruthRecord r;
-    r.header = make_header(model, "scripted", 20);
+    r.header = make_header(truth, "scripted", 20);
     SystemRun run;
     for (int64_t t = 0; t <= end_ns; t += 100'000'000) {
-      r.samples.push_back(model.sample(t, {0, 0, 0, 0}, true, 1));
+      const int dir = motion.direction_at(t) != 0 ? motion.direction_at(t) : 1;
+      r.samples.push_back(truth.sample(t, {0, 0, 0, 0}, true, dir));
       tg::obstacle_list l{};
       l.timestamp_ns = t;
       run.lists.push_back(l);
     }
-    for (const auto* o : model.obstacles_near(-100, 100)) r.obstacles[o->id] = *o;
+    for (const auto* o : truth.obstacles_near(-100, 100)) r.obstacles[o->id] = *o;
     return score(r, run);
   };
   auto warn_row = [](const Score& s) {
@@ -292,17 +293,26 @@ TEST(Scorer, AnObstacleIsOwedAWarningOnlyOnceItsIntrudingPartIsWithinTheZone) {
     return RequirementRow{};
   };
   // 6 s: the train at 12 m, the zone's far edge short of 33 m: the wires are in it, the anchor is not.
-  const Score stopped = score_until(6'000'000'000);
+  const Score stopped = score_until(6'000'000'000, model, m);
   ASSERT_EQ(stopped.obstacles.size(), 1u);
   EXPECT_LT(stopped.obstacles[0].clearance_working_m, -0.05);  // it does intrude, further on
   EXPECT_FALSE(stopped.obstacles[0].expected_warning);
   EXPECT_EQ(warn_row(stopped).pass, "n/a") << warn_row(stopped).measured;
   // 16 s: the train at 32 m, the anchor well inside the far edge, and nothing reported: a miss.
-  const Score ran_on = score_until(16'000'000'000);
+  const Score ran_on = score_until(16'000'000'000, model, m);
   ASSERT_EQ(ran_on.obstacles.size(), 1u);
   EXPECT_TRUE(ran_on.obstacles[0].expected_warning);
   EXPECT_FALSE(ran_on.obstacles[0].warned);
   EXPECT_EQ(warn_row(ran_on).pass, "no") << warn_row(ran_on).measured;
+  // 6 s forward, then 10 s back: the anchor lies behind the train (end B leading), never ahead of it.
+  sim::ConstantSpeedMotion back;
+  back.epoch_ns = 0;
+  back.set_profile({{2.0, 0.0, 6.0}, {-2.0, 0.0, 10.0}});
+  TruthModel back_model(world, back, env);
+  const Score reversed = score_until(16'000'000'000, back_model, back);
+  ASSERT_EQ(reversed.obstacles.size(), 1u);
+  EXPECT_FALSE(reversed.obstacles[0].expected_warning);
+  EXPECT_EQ(warn_row(reversed).pass, "n/a") << warn_row(reversed).measured;
 }
 
 }  // namespace
