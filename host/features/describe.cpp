@@ -361,9 +361,11 @@ void classify_frames(std::vector<Obstacle>& obs) {
     return (o.obstacle_class == tg::obstacle::CLASS_RAISED_OBJECT || o.obstacle_class == tg::obstacle::CLASS_CATENARY_FRAME) &&
            o.box.extent_m[1] >= kFrameWide_m;
   };
-  const auto group = group_of(obs, part, [](const Obstacle& a, const Obstacle& b) {
+  // Side by side: their spans along the track meet, and they are near across the section.
+  auto beside = [](const Obstacle& a, const Obstacle& b) {
     return gap_along_m(a, b) <= kFrameGap_m && std::hypot(a.lateral_m - b.lateral_m, a.vertical_m - b.vertical_m) <= kFrameLink_m;
-  });
+  };
+  const auto group = group_of(obs, part, beside);
   std::vector<Eigen::Vector4d> box(obs.size(), Eigen::Vector4d(INFINITY, INFINITY, -INFINITY, -INFINITY));  // y, z lo; y, z hi
   for (size_t k = 0; k < obs.size(); ++k) {
     if (!part(obs[k])) continue;
@@ -387,8 +389,7 @@ void classify_frames(std::vector<Obstacle>& obs) {
     if (o.obstacle_class != tg::obstacle::CLASS_RAISED_OBJECT) continue;
     for (size_t f : frames) {
       const Obstacle& frame = obs[f];
-      if (frame.direction == o.direction && gap_along_m(o, frame) <= kFrameGap_m &&
-          std::hypot(o.lateral_m - frame.lateral_m, o.vertical_m - frame.vertical_m) <= kFrameLink_m) {
+      if (frame.direction == o.direction && beside(o, frame)) {
         o.obstacle_class = tg::obstacle::CLASS_CATENARY_FRAME;
         break;
       }

@@ -9,10 +9,8 @@
 #include <CLI/CLI.hpp>
 #pragma GCC diagnostic pop
 
-#include <algorithm>
 #include <cstdio>
 #include <fstream>
-#include <string>
 
 #include "tests/scenario/runner.hpp"
 #include "tests/support/test_env.hpp"
@@ -25,23 +23,15 @@ int main(int argc, char** argv) {
   app.add_option("--out", spec.out_dir, "directory for the run's files (default: a temporary one)");
   app.add_option("--port", spec.modbus_port, "Modbus-TCP port of the simulated arm controller");
   app.add_option("--time-scale", spec.time_scale, "run a copy of the scenario at this time scale (simulated s per wall s)");
-  std::string heads;
-  app.add_option("--heads", heads,
-                 "demo heads to run, comma-separated (default F1,F2, both end A; a run in reverse needs an end B head: F1,R1)");
+  app.add_option("--heads", spec.heads,
+                 "demo heads to run, comma-separated (default F1,F2, both end A; a run in reverse needs an end B head: F1,R1)")
+      ->delimiter(',');
   CLI11_PARSE(app, argc, argv);
-  if (!heads.empty()) {
-    spec.heads.clear();
-    for (size_t start = 0; start <= heads.size();) {
-      const size_t comma = std::min(heads.find(',', start), heads.size());
-      if (comma > start) spec.heads.push_back(heads.substr(start, comma - start));
-      start = comma + 1;
-    }
-    for (const auto& h : spec.heads) {
-      if (!std::ifstream(tg::test::source("deploy/config/demo/head-" + h + ".yaml")) || (h[0] != 'F' && h[0] != 'R')) {
-        std::fprintf(stderr, "tg-run-scenario: --heads '%s': '%s' is not a demo head (expected ids of deploy/config/demo/head-<id>.yaml: F1, F2, R1)\n",
-                     heads.c_str(), h.c_str());
-        return 2;
-      }
+  for (const auto& h : spec.heads) {
+    if (h.empty() || (h[0] != 'F' && h[0] != 'R') || !std::ifstream(tg::test::source("deploy/config/demo/head-" + h + ".yaml"))) {
+      std::fprintf(stderr, "tg-run-scenario: --heads: '%s' is not a demo head (expected ids of deploy/config/demo/head-<id>.yaml: F1, F2, R1)\n",
+                   h.c_str());
+      return 2;
     }
   }
   spec.name = "run";
