@@ -11,10 +11,10 @@ set(TG_TEST_DEFINITIONS
   TG_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
   TG_TYPES_JAR="${CMAKE_BINARY_DIR}/share/tg_types.jar")
 
-add_library(tg_test_support STATIC support/child_process.cpp support/test_env.cpp)
+add_library(tg_test_support STATIC support/child_process.cpp support/demo_heads.cpp support/test_env.cpp)
 target_include_directories(tg_test_support PUBLIC "${CMAKE_SOURCE_DIR}")
 target_compile_definitions(tg_test_support PUBLIC ${TG_TEST_DEFINITIONS})
-target_link_libraries(tg_test_support PUBLIC GTest::gtest PRIVATE tg_build_flags)
+target_link_libraries(tg_test_support PUBLIC GTest::gtest CLI11::CLI11 PRIVATE tg_build_flags)
 
 # Exit code 77 means "skipped" (the netns wrapper uses it when it cannot create a namespace).
 set(TG_SKIP_CODE 77)

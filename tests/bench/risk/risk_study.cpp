@@ -4,7 +4,8 @@
 // (issue 5 item 8) and tuning. Not a replacement for the scenario tests, which run the real processes.
 //   tg-risk-study --scenario FILE [--host FILE] [--heads F1,F2] [--duration-s S] [--seed N]
 //                 [--json FILE] [--decision-log FILE] [--reports FILE] [--quiet]
-#include <CLI/CLI.hpp>
+#include "tests/support/demo_heads.hpp"  // first: it includes CLI11 (see there)
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -13,8 +14,8 @@
 #include <fstream>
 #include <map>
 #include <memory>
-#include <sstream>
 
+#include "common/process.hpp"
 #include "firmware/head/head_config.hpp"
 #include "firmware/sim/scenario.hpp"
 #include "firmware/sim/sim_lidar.hpp"
@@ -31,14 +32,6 @@
 namespace {
 
 using namespace tg;
-
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string x; std::getline(in, x, ',');)
-    if (!x.empty()) out.push_back(x);
-  return out;
-}
 
 // Every report in the track frame beside the truth of the obstacle whose geometry its centroid is
 // nearest (as the scorer matches, within 0.3 m), for studying the features' errors one by one.
@@ -82,9 +75,10 @@ void write_reports(const std::string& path, const eval::SystemRun& run, const ev
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run_study(int argc, char** argv) {
   CLI::App app{"tg-risk-study: a scenario through sim LiDARs + host pipeline + arm model, in process, scored"};
-  std::string scenario_path, host_path = std::string(TG_SOURCE_DIR) + "/deploy/config/demo/host.yaml", heads_arg = "F1,F2";
+  std::string scenario_path, host_path = std::string(TG_SOURCE_DIR) + "/deploy/config/demo/host.yaml";
+  std::vector<std::string> head_ids{"F1", "F2"};
   std::string json_path, decision_log_path, reports_path;
   double duration_s = 0;
   uint64_t seed = 0;
@@ -92,7 +86,7 @@ int main(int argc, char** argv) {
   double probe_chainage = NAN, probe_y = 0, probe_z = 0;
   app.add_option("--scenario", scenario_path, "scenario file")->required();
   app.add_option("--host", host_path, "host configuration (default: the demo's)");
-  app.add_option("--heads", heads_arg, "demo heads to simulate (deploy/config/demo/head-<id>.yaml)");
+  test::add_heads_option(app, head_ids);
   app.add_option("--duration-s", duration_s, "simulated seconds (default: until the train leaves the tunnel)");
   app.add_option("--seed", seed, "added to every LiDAR's noise seed (another draw of the same world)");
   app.add_option("--json", json_path, "write the score as JSON");
@@ -105,7 +99,15 @@ int main(int argc, char** argv) {
   app.add_option("--probe", probe_chainage, "print the watched points near this chainage every cycle (debugging)");
   app.add_option("--probe-y", probe_y, "... near this lateral position (track y)");
   app.add_option("--probe-z", probe_z, "... and height");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? process::kExitOk : process::kExitConfig;
+  }
+  if (const auto problem = test::demo_heads_problem(head_ids)) {
+    std::fprintf(stderr, "tg-risk-study: %s\n", problem->c_str());
+    return process::kExitConfig;
+  }
 
   sim::Scenario scenario = sim::load_scenario(scenario_path);
   sim::ConstantSpeedMotion motion = scenario.motion;
@@ -115,7 +117,6 @@ int main(int argc, char** argv) {
   host::HostConfig host = host::load_host_config(host_path);
   host.pipeline.head_end.clear();
   std::vector<std::unique_ptr<sim::SimLidar>> lidars;
-  std::vector<std::string> head_ids = split(heads_arg);
   std::vector<Eigen::Isometry3d> mounts;
   for (const auto& id : head_ids) {
     head::HeadConfig hc = head::load_head_config(std::string(TG_SOURCE_DIR) + "/deploy/config/demo/head-" + id + ".yaml");
@@ -248,3 +249,5 @@ int main(int argc, char** argv) {
   std::fprintf(stderr, "%ld frames\n", static_cast<long>(frames));
   return 0;
 }
+
+int main(int argc, char** argv) { return tg::process::run("tg-risk-study", argc, argv, run_study); }
