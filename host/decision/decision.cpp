@@ -68,26 +68,40 @@ namespace {
 
 // A profile and an arm: each antenna's smallest clearing retraction with the arm at r0 (and, asked
 // for, the first clearing one from a preferred retraction up).
+// Every question here is "does this pose keep the margin?", and the answer is decided point by point:
+// a point whose distance to the contour's bounding box is at least the margin keeps it (two
+// comparisons), and the first point found nearer than the margin ends the scan, its shortfall
+// telling how far the pose must move at least. The poses found are those of the full minimum over
+// the profile: at a change of cross-section, 200-300 patches each planned against the ~1000 profile
+// points remembered alongside took the host 0.7-4.7 s a cycle, 85 % of it in this search.
 class Poser {
  public:
   Poser(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env, double margin_m, int step_mm, int max_mm)
-      : profile_(profile), env_(env), margin_m_(margin_m), step_mm_(step_mm), max_mm_(max_mm) {}
-
-  bool arm_clears(int32_t r0) const {
-    return least_clearance(profile_, env_.actuators[0].contour_m, arm_offset(r0)) >= margin_m_;
+      : profile_(profile), env_(env), margin_m_(margin_m), step_mm_(step_mm), max_mm_(max_mm) {
+    for (const auto& act : env_.actuators) {
+      Eigen::Vector2d lo = act.contour_m.front(), hi = lo;
+      for (const auto& v : act.contour_m) {
+        lo = lo.cwiseMin(v);
+        hi = hi.cwiseMax(v);
+      }
+      boxes_.emplace_back(lo, hi);
+    }
+    first_.assign(env_.actuators.size(), 0);
   }
+
+  bool arm_clears(int32_t r0) const { return shortfall_m(0, arm_offset(r0)) <= 0.0; }
   // The first clearing retraction of antenna a at or above from_mm, or -1.
   int32_t antenna_from(size_t a, int32_t r0, int32_t from_mm) const {
     const auto& act = env_.actuators[a];
     const Eigen::Vector2d base = arm_offset(r0);
     int32_t ra = from_mm;
     for (;;) {
-      const double c = least_clearance(profile_, act.contour_m, base + act.retract_direction * (ra * 1e-3));
-      if (c >= margin_m_) return ra;
+      const double short_m = shortfall_m(a, base + act.retract_direction * (ra * 1e-3));
+      if (short_m <= 0.0) return ra;
       // Moving a contour by d (a unit direction) changes no distance by more than d, so no step
-      // nearer than the shortfall clears: the first clearing step is found without trying each
+      // nearer than a point's shortfall clears: the first clearing step is found without trying each
       // (the step-by-step search was a third of the host's time among catenary frames).
-      const auto shortfall_steps = static_cast<int32_t>(std::ceil((margin_m_ - c) * 1e3 / step_mm_ - 1e-9));
+      const auto shortfall_steps = static_cast<int32_t>(std::ceil(short_m * 1e3 / step_mm_ - 1e-9));
       ra += step_mm_ * std::max<int32_t>(1, shortfall_steps);
       if (ra > max_mm_) return -1;
     }
@@ -105,10 +119,36 @@ class Poser {
 
  private:
   Eigen::Vector2d arm_offset(int32_t r0) const { return env_.actuators[0].retract_direction * (r0 * 1e-3); }
+  // 0 when actuator a's contour moved by offset keeps the margin to every profile point; otherwise
+  // how far inside the margin one point is (> 0). The scan starts at the point that fell short last
+  // time for this contour: the next pose tried usually fails by it too.
+  double shortfall_m(size_t a, const Eigen::Vector2d& offset) const {
+    const auto& contour = env_.actuators[a].contour_m;
+    const Eigen::Vector2d lo = boxes_[a].first + offset, hi = boxes_[a].second + offset;
+    const size_t n = profile_.size();
+    size_t& first = first_[a];
+    for (size_t k = 0; k < n; ++k) {
+      const size_t i = (first + k) % n;
+      const Eigen::Vector2d p = profile_[i].cast<double>();
+      const double dy = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
+      const double dz = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
+      // The box's distance bounds the contour's from below (outside the box).
+      if (margin_m_ > 0 && dy * dy + dz * dz >= margin_m_ * margin_m_) continue;
+      const double c = envelope::signed_distance(contour, p - offset);
+      if (c < margin_m_) {
+        first = i;
+        return margin_m_ - c;
+      }
+    }
+    return 0.0;
+  }
+
   const std::vector<Eigen::Vector2f>& profile_;
   const envelope::EnvelopeConfig& env_;
   double margin_m_;
   int step_mm_, max_mm_;
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_;  // each contour's bounding box at the working position
+  mutable std::vector<size_t> first_;                               // per contour: where the next scan starts
 };
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -141,6 +142,11 @@ int run_study(int argc, char** argv) {
 
   const double length_m = scenario.length_m;
   int64_t frames = 0;
+  // The pipeline's cycles (sensor simulation not counted): the longest, and how many overran the
+  // 10 Hz frame period (in the host a late cycle delays the command and the next frames wait).
+  constexpr double kCycleBudget_ms = 100.0;
+  double longest_ms = 0;
+  int64_t over_budget = 0;
   uint16_t sequence = 0;
   std::array<int32_t, 4> reported{};
   for (int64_t n = 0;; ++n) {
@@ -171,7 +177,11 @@ int run_study(int argc, char** argv) {
     in.motion = {true, s_now, std::abs(motion.velocity_at(end_ns)), motion.direction_at(end_ns)};
     in.retraction_mm = reported;
     in.track_curvature_per_m = world.alignment().curvature_per_m();
+    const auto process_start = std::chrono::steady_clock::now();
     const pipeline::CycleOutput out = pipe.process(in);
+    const double process_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - process_start).count();
+    longest_ms = std::max(longest_ms, process_ms);
+    over_budget += process_ms > kCycleBudget_ms;
     ++frames;
     if (std::isfinite(probe_chainage) && std::abs(probe_chainage - s_now) < 22) {
       // The same detection again, to look at its intermediate points near the probe.
@@ -224,9 +234,9 @@ int run_study(int argc, char** argv) {
       }
     }
     if (!quiet && n % 50 == 0) {
-      std::fprintf(stderr, "t %5.1f s  chainage %7.2f  map %6d  zone %6ld  candidates %4ld  obstacles %3zu  retraction %d %d %d %d  %s\n",
+      std::fprintf(stderr, "t %5.1f s  chainage %7.2f  map %6d  zone %6ld  candidates %4ld  obstacles %3zu  cycle %6.1f ms  retraction %d %d %d %d  %s\n",
                    static_cast<double>(end_ns - motion.epoch_ns) * 1e-9, s_now, out.map_points, static_cast<long>(out.sweep.watched),
-                   static_cast<long>(out.candidate_points), out.obstacles.size(), out.command.retraction_mm[0],
+                   static_cast<long>(out.candidate_points), out.obstacles.size(), process_ms, out.command.retraction_mm[0],
                    out.command.retraction_mm[1], out.command.retraction_mm[2], out.command.retraction_mm[3], out.problem.c_str());
     }
   }
@@ -246,7 +256,8 @@ int run_study(int argc, char** argv) {
   }
   if (!json_path.empty()) std::ofstream(json_path) << eval::to_json(score).dump(2) << "\n";
   if (!reports_path.empty()) write_reports(reports_path, run, truth, world.alignment(), motion);
-  std::fprintf(stderr, "%ld frames\n", static_cast<long>(frames));
+  std::fprintf(stderr, "%ld frames; pipeline cycles: longest %.1f ms, %ld over %.0f ms\n", static_cast<long>(frames), longest_ms,
+               static_cast<long>(over_budget), kCycleBudget_ms);
   return 0;
 }
 
