@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 
 #include "common/config.hpp"
@@ -284,6 +285,31 @@ void Decision::remember(const std::vector<features::Obstacle>& obstacles, const 
   }
 }
 
+std::optional<Plan> Decision::plan_for_superset(const PlanCache& plans, const std::vector<uint32_t>& key,
+                                                const std::vector<Eigen::Vector2f>& own_profile, double plan_margin) const {
+  // The largest set planned for already within this one whose plan keeps the arm at its working
+  // position: plan_retraction's first branch, each antenna's first clearing step. A pose that clears
+  // a set and the points added to it is where that search stops for the larger set too (every
+  // earlier step fails the smaller set already), so only the added points need checking. A plan
+  // that moves the arm comes from a search whose steps down can stop early: planned anew.
+  const std::vector<uint32_t>* best = nullptr;
+  const Plan* best_plan = nullptr;
+  for (const auto& [k, p] : plans) {
+    if (!p.joint || &k == &key || k.size() >= key.size() || (best && k.size() <= best->size())) continue;
+    if (!p.plan.feasible || p.plan.retraction_mm[0] != 0) continue;
+    if (!std::includes(key.begin(), key.end(), k.begin(), k.end())) continue;
+    best = &k;
+    best_plan = &p.plan;
+  }
+  if (best == nullptr) return std::nullopt;
+  std::vector<Eigen::Vector2f> added = own_profile;
+  std::vector<uint32_t> fresh;
+  std::set_difference(key.begin(), key.end(), best->begin(), best->end(), std::back_inserter(fresh));
+  for (uint32_t m : fresh) added.insert(added.end(), memory_[m].profile.begin(), memory_[m].profile.end());
+  if (pose_clearance(added, envelope_, best_plan->retraction_mm) < plan_margin) return std::nullopt;
+  return *best_plan;
+}
+
 void Decision::append_remembered(double lo_m, double hi_m, std::vector<Eigen::Vector2f>& out) const {
   for (const auto& m : memory_) {
     if (m.hi_m < lo_m || m.lo_m > hi_m) continue;
@@ -300,6 +326,9 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
   const double plan_margin = margin + config_.clearance_allowance_m;
   const double speed = motion.valid ? motion.speed_m_s : 0.0;
   std::vector<Assessment> assessed(obstacles.size());
+  // This cycle's plans, by the remembered entries they were made against (see below).
+  PlanCache plans;
+  std::vector<uint32_t> key;
   std::map<int32_t, int8_t> risk_now;
   // Sightings per track; tracks unseen for a while are forgotten (ids are never reused).
   std::erase_if(sightings_, [&](const auto& e) { return time_ns - e.second.last_ns > 10'000'000'000LL; });
@@ -342,10 +371,24 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
           lo = std::min(lo, motion.chainage_m + envelope_.arm_rear_x_m - kSpanPad_m);
           hi = std::max(hi, motion.chainage_m + envelope_.arm_front_x_m + kSpanPad_m);
         }
-        auto joint = std::make_shared<std::vector<Eigen::Vector2f>>(o.profile_yz_m);
-        append_remembered(lo, hi, *joint);
-        planned_against = std::move(joint);
-        Plan plan = plan_retraction(*planned_against, envelope_, plan_margin, config_.step_mm, config_.max_retraction_mm);
+        // Obstacles whose spans take in the same remembered entries plan against the same points
+        // (each obstacle is itself remembered): one plan for them all. At a change of cross-section
+        // 250 patches made about 110 distinct sets.
+        key.clear();
+        for (size_t m = 0; m < memory_.size(); ++m) {
+          if (memory_[m].hi_m >= lo && memory_[m].lo_m <= hi) key.push_back(static_cast<uint32_t>(m));
+        }
+        auto [planned, fresh] = plans.try_emplace(key);
+        if (fresh) {
+          auto joint = std::make_shared<std::vector<Eigen::Vector2f>>(o.profile_yz_m);
+          append_remembered(lo, hi, *joint);
+          planned->second.joint = std::move(joint);
+          auto known = plan_for_superset(plans, planned->first, o.profile_yz_m, plan_margin);
+          planned->second.plan = known ? *known : plan_retraction(*planned->second.joint, envelope_, plan_margin, config_.step_mm,
+                                                                  config_.max_retraction_mm);
+        }
+        planned_against = planned->second.joint;
+        Plan plan = planned->second.plan;
         // The least retraction may be out of reach before the obstacle is (a catenary frame's brace
         // seen 9.5 m ahead: the antenna 900 mm to go, 4.5 s at the arm's 0.2 m/s, with 3.4 s left);
         // then the pose reached soonest from where the arm is heading.
@@ -358,8 +401,11 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
         // and its maximum with the holds sent antenna 2 120 mm further for nothing, too late).
         bool beyond = false;
         for (size_t k = 0; k < envelope_.actuators.size(); ++k) beyond = beyond || plan.retraction_mm[k] > last_command_mm_[k];
-        if (plan.feasible && beyond &&
-            pose_clearance(*planned_against, envelope_, last_command_mm_) >= plan_margin) {
+        auto& heading_clears = planned->second.heading_clears;
+        if (plan.feasible && beyond && !heading_clears) {
+          heading_clears = pose_clearance(*planned_against, envelope_, last_command_mm_) >= plan_margin;
+        }
+        if (plan.feasible && beyond && *heading_clears) {
           plan.retraction_mm = last_command_mm_;
         } else if (plan.feasible && travel_s(plan) > budget_s) {
           const Plan quick = quickest_retraction(*planned_against, envelope_, plan_margin, config_.step_mm,

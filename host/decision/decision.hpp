@@ -166,6 +166,18 @@ class Decision {
                 const Motion& motion);
   // Appends the profiles remembered between these chainages (any overlap).
   void append_remembered(double lo_m, double hi_m, std::vector<Eigen::Vector2f>& out) const;
+  // One cycle's plans, by the remembered entries (indices into memory_, ascending) they were made
+  // against: the profile points they cover.
+  struct Planned {
+    std::shared_ptr<const std::vector<Eigen::Vector2f>> joint;
+    Plan plan;
+    std::optional<bool> heading_clears;  // the pose the arm heads to keeps the plan's margin (asked once)
+  };
+  using PlanCache = std::map<std::vector<uint32_t>, Planned>;
+  // plan_retraction's result for the entries of key (plus own_profile), from a plan for a subset of
+  // them, when that tells it; nothing otherwise.
+  std::optional<Plan> plan_for_superset(const PlanCache& plans, const std::vector<uint32_t>& key,
+                                        const std::vector<Eigen::Vector2f>& own_profile, double plan_margin) const;
 
   struct Remembered {
     double lo_m, hi_m;                      // chainage span

@@ -283,6 +283,70 @@ TEST(PlanRetraction, SkippingByTheShortfallFindsWhatTryingEveryStepFinds) {
   EXPECT_GT(400 - feasible, 10);
 }
 
+// What the decision's plan cache relies on (Decision::plan_for_superset): a plan that keeps the arm at
+// its working position, and whose pose also keeps the margin to points added to the profile, is the
+// plan of the larger profile. Random profiles, and added points that mostly do and sometimes do not
+// keep the margin at that pose.
+TEST(PlanRetraction, APlanThatAlsoClearsTheAddedPointsIsTheLargerProfilesPlan) {
+  auto down = mast_and_antenna(), swing = mast_and_antenna();
+  swing.actuators[0].retract_direction = Eigen::Vector2d(-0.6, -0.8);
+  swing.actuators[1].retract_direction = Eigen::Vector2d(-0.3, -1.0).normalized();
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> y(-0.7f, 0.7f), z(7.15f, 7.5f), n(1, 25);
+  int shared = 0, replanned = 0;
+  for (int k = 0; k < 600; ++k) {
+    const auto& env = k % 2 ? swing : down;
+    std::vector<Eigen::Vector2f> small, added;
+    for (int i = static_cast<int>(n(rng)); i > 0; --i) small.emplace_back(y(rng), z(rng));
+    for (int i = static_cast<int>(n(rng)); i > 0; --i) added.emplace_back(y(rng), z(rng));
+    const Plan p = plan_retraction(small, env, 0.05, 10, 1000);
+    if (!p.feasible || p.retraction_mm[0] != 0) continue;
+    std::vector<Eigen::Vector2f> large = small;
+    large.insert(large.end(), added.begin(), added.end());
+    const Plan q = plan_retraction(large, env, 0.05, 10, 1000);
+    if (pose_clearance(added, env, p.retraction_mm) >= 0.05) {
+      ASSERT_TRUE(q.feasible) << k;
+      ASSERT_EQ(q.retraction_mm, p.retraction_mm) << k;
+      ++shared;
+    } else {
+      ++replanned;
+    }
+  }
+  EXPECT_GT(shared, 50);
+  EXPECT_GT(replanned, 50);
+}
+
+// Patches of a lining stepping in over the antenna (a change of cross-section, seen as many small
+// obstacles that share what is remembered): however many share a plan, the command is the plan for
+// all of them, and it keeps the margin to every patch.
+TEST(DecisionRisk, ManyPatchesThatShareAPlanGetTheRetractionThatClearsThemAll) {
+  DecisionConfig cfg;
+  cfg.clearance_allowance_m = 0.0;
+  auto env = mast_and_antenna();
+  env.arm_front_x_m = 0.75;
+  env.arm_rear_x_m = -0.75;
+  Decision d(cfg, env);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> y(-0.45f, 0.45f), dz(0.0f, 0.005f);
+  std::vector<features::Obstacle> obs;
+  std::vector<Eigen::Vector2f> all;
+  for (int k = 0; k < 60; ++k) {
+    // 5 to 25 mm above the antenna's top (7.2 m), inside the 30 mm margin: 60 patches from 5 to 17 m ahead.
+    auto o = tracked(100 + k, 0.005 + 0.02 * k / 60.0, 5.0 + 0.2 * k, 105.0 + 0.2 * k);
+    o.height_m = 0.01;
+    for (int i = 0; i < 4; ++i) o.profile_yz_m.emplace_back(y(rng), 7.2f + static_cast<float>(o.clearance_m) + dz(rng));
+    all.insert(all.end(), o.profile_yz_m.begin(), o.profile_yz_m.end());
+    obs.push_back(o);
+  }
+  const Command c = d.update(obs, {true, 100, 1.389, 1}, 0);
+  const Plan want = plan_retraction(all, env, env.margin_m, cfg.step_mm, cfg.max_retraction_mm);
+  ASSERT_TRUE(want.feasible);
+  EXPECT_GT(want.retraction_mm[1], 0);
+  EXPECT_EQ(c.retraction_mm, want.retraction_mm);
+  EXPECT_GE(pose_clearance(all, env, c.retraction_mm), env.margin_m);
+  for (const auto& o : obs) EXPECT_EQ(o.risk_level, +tg::obstacle::RISK_WARNING) << o.track_id;
+}
+
 TEST(PlanRetraction, ATubeThroughTheAntennaNeedsTheArmOrCannotBeCleared) {
   // A vertical tube at y = 0.2 from the vault down to z 5.0: moving the antenna down (1 m at most) does
   // not clear it.
