@@ -21,7 +21,6 @@ struct Lining {
   double lo_m = -INFINITY, hi_m = INFINITY;
   double sigma_m = 0;
   bool known = false;
-  bool computed = false;
   double at(double s_m, double u_m) const { return std::clamp(c0_m + ds * (s_m - s0_m) + du * (u_m - u0_m), lo_m, hi_m); }
 };
 
@@ -133,12 +132,13 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
   // 1. Every zone point near enough the envelope is a sample of whatever surface is there: counting
   // sort of their clearances by cell.
   std::vector<int32_t> cell_of(zone.size(), -1);
+  size_t occupied = 0;  // cells with a point
   std::vector<uint32_t> start(n_cells + 1, 0);
   for (size_t i = 0; i < zone.size(); ++i) {
     if (zone[i].clearance_m > cfg.lining_window_m) continue;
     const long c = cells.index_of(zone[i]);
     cell_of[i] = static_cast<int32_t>(c);
-    ++start[static_cast<size_t>(c) + 1];
+    occupied += start[static_cast<size_t>(c) + 1]++ == 0;
   }
   for (size_t c = 0; c < n_cells; ++c) start[c + 1] += start[c];
   std::vector<float> values(start[n_cells]);
@@ -183,16 +183,22 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
   // 3. The lining of a cell: a plane through the medians of its 3 x 3 neighbourhood (the lining's
   // distance to the contour changes quickly near the contour's corners), fitted again without the
   // cells that stand out of it (an object filling a cell); the median where no plane is defined.
-  std::vector<Lining> lining(n_cells);
+  // Only the cells of band points are asked for (a few thousand of some 30,000): a slot per cell, and
+  // the linings themselves side by side (building 30,000 of them took a fifth of the filter's time).
+  // Every cell asked for holds a point, so the reserve is never outgrown and references stay valid.
+  std::vector<int32_t> lining_slot(n_cells, -1);
+  std::vector<Lining> linings;
+  linings.reserve(occupied);
   std::vector<Sample> samples;
   std::vector<float> meds, sigmas;
   // ci: the point's cell (cell_of). kFarCells: how far along the track (and 2 cells across) a
   // neighbourhood with too few points borrows the lining.
   constexpr int kFarCells = 4;
   auto lining_at = [&](const envelope::ZonePoint& z, size_t ci) -> const Lining& {
-    Lining& l = lining[ci];
-    if (l.computed) return l;
-    l.computed = true;
+    int32_t& slot = lining_slot[ci];
+    if (slot >= 0) return linings[static_cast<size_t>(slot)];
+    slot = static_cast<int32_t>(linings.size());
+    Lining& l = linings.emplace_back();
     const int dir = z.direction, a = z.contour, sb = cells.s_bin(z.ahead_m), ub = cells.u_bin(a, z.u_m);
     const double perimeter = cells.perimeter(a);
     const double u0 = (ub + 0.5) * perimeter / cells.u_bins(a);
@@ -232,7 +238,7 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     const double s0 = z.s_m;
     l = {meds[meds.size() / 2], 0, 0, s0, u0};
     l.sigma_m = sigma;
-    l.known = l.computed = true;
+    l.known = true;
     double c0, gs, gu;
     if (samples.size() >= 4 && fit_plane(samples, s0, u0, &c0, &gs, &gu)) {
       const double tol = std::max(3.0 * sigma, cfg.min_proud_m);
