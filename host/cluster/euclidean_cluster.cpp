@@ -68,59 +68,111 @@ Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterC
   // Scale along the track so that the metric is isotropic with the cross-track tolerance.
   const float sx = static_cast<float>(cfg.tolerance_m / cfg.along_tolerance_m);
   const bool scaled = !scales.empty();
-  const float kmax = scaled ? *std::max_element(scales.begin(), scales.end()) : 1.0f;
-  const float r = static_cast<float>(cfg.tolerance_m), r2 = r * r, inv = 1.0f / (r * kmax);
+  const float r = static_cast<float>(cfg.tolerance_m), r2 = r * r;
   std::vector<Eigen::Vector3f> q(n);
-  std::vector<std::pair<uint64_t, uint32_t>> keyed(n);
-  for (size_t i = 0; i < n; ++i) {
-    q[i] = {pts[i].x() * sx, pts[i].y(), pts[i].z()};
-    keyed[i] = {pack(static_cast<int64_t>(std::floor(q[i].x() * inv)), static_cast<int64_t>(std::floor(q[i].y() * inv)),
-                     static_cast<int64_t>(std::floor(q[i].z() * inv))),
-                static_cast<uint32_t>(i)};
-  }
-  std::sort(keyed.begin(), keyed.end());
-  // Occupied cells: [start, end) ranges of keyed.
-  std::vector<uint64_t> cell_key;
-  std::vector<uint32_t> cell_start;
-  for (size_t i = 0; i < n; ++i) {
-    if (i == 0 || keyed[i].first != keyed[i - 1].first) {
-      cell_key.push_back(keyed[i].first);
-      cell_start.push_back(static_cast<uint32_t>(i));
-    }
-  }
-  cell_start.push_back(static_cast<uint32_t>(n));
+  for (size_t i = 0; i < n; ++i) q[i] = {pts[i].x() * sx, pts[i].y(), pts[i].z()};
 
   UnionFind uf(n);
-  auto link = [&](uint32_t a_begin, uint32_t a_end, uint32_t b_begin, uint32_t b_end, bool same) {
-    for (uint32_t a = a_begin; a < a_end; ++a) {
-      const uint32_t ia = keyed[a].second;
-      const Eigen::Vector3f& pa = q[ia];
-      for (uint32_t b = same ? a + 1 : b_begin; b < b_end; ++b) {
-        const uint32_t ib = keyed[b].second;
-        const float d2 = (q[ib] - pa).squaredNorm();
-        if (!scaled) {
-          if (d2 <= r2) uf.join(ia, ib);
-          continue;
+  // Links every pair of the points idx nearer than their tolerance, in a grid of cells of the given
+  // size (at least the largest tolerance among them).
+  std::vector<std::pair<uint64_t, uint32_t>> keyed;
+  std::vector<uint64_t> cell_key;
+  std::vector<uint32_t> cell_start;
+  auto link_grid = [&](const std::vector<uint32_t>& idx, float cell) {
+    const float inv = 1.0f / cell;
+    keyed.resize(idx.size());
+    for (size_t k = 0; k < idx.size(); ++k) {
+      const Eigen::Vector3f& p = q[idx[k]];
+      keyed[k] = {pack(static_cast<int64_t>(std::floor(p.x() * inv)), static_cast<int64_t>(std::floor(p.y() * inv)),
+                       static_cast<int64_t>(std::floor(p.z() * inv))),
+                  idx[k]};
+    }
+    std::sort(keyed.begin(), keyed.end());
+    // Occupied cells: [start, end) ranges of keyed.
+    cell_key.clear();
+    cell_start.clear();
+    for (size_t i = 0; i < keyed.size(); ++i) {
+      if (i == 0 || keyed[i].first != keyed[i - 1].first) {
+        cell_key.push_back(keyed[i].first);
+        cell_start.push_back(static_cast<uint32_t>(i));
+      }
+    }
+    cell_start.push_back(static_cast<uint32_t>(keyed.size()));
+    auto link = [&](uint32_t a_begin, uint32_t a_end, uint32_t b_begin, uint32_t b_end, bool same) {
+      for (uint32_t a = a_begin; a < a_end; ++a) {
+        const uint32_t ia = keyed[a].second;
+        const Eigen::Vector3f& pa = q[ia];
+        for (uint32_t b = same ? a + 1 : b_begin; b < b_end; ++b) {
+          const uint32_t ib = keyed[b].second;
+          const float d2 = (q[ib] - pa).squaredNorm();
+          if (!scaled) {
+            if (d2 <= r2) uf.join(ia, ib);
+            continue;
+          }
+          const float k = 0.5f * (scales[ia] + scales[ib]);
+          if (d2 <= r2 * k * k) uf.join(ia, ib);
         }
-        const float k = 0.5f * (scales[ia] + scales[ib]);
-        if (d2 <= r2 * k * k) uf.join(ia, ib);
+      }
+    };
+    // Each unordered pair of neighbouring cells once: the cell itself and its 13 "later" neighbours.
+    static constexpr int kForward[13][3] = {{0, 0, 1},  {0, 1, -1}, {0, 1, 0},  {0, 1, 1},  {1, -1, -1},
+                                            {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0},  {1, 0, 1},
+                                            {1, 1, -1}, {1, 1, 0},  {1, 1, 1}};
+    const int64_t step[3] = {int64_t{1} << 42, int64_t{1} << 21, 1};
+    for (size_t c = 0; c + 1 < cell_start.size(); ++c) {
+      link(cell_start[c], cell_start[c + 1], 0, cell_start[c + 1], true);
+      for (const auto& d : kForward) {
+        const uint64_t nk = static_cast<uint64_t>(static_cast<int64_t>(cell_key[c]) + d[0] * step[0] + d[1] * step[1] + d[2] * step[2]);
+        // Neighbours in +x or the same x-row lie after this cell in key order: search from here on.
+        auto it = std::lower_bound(cell_key.begin() + static_cast<long>(c) + 1, cell_key.end(), nk);
+        if (it == cell_key.end() || *it != nk) continue;
+        const size_t o = static_cast<size_t>(it - cell_key.begin());
+        link(cell_start[c], cell_start[c + 1], cell_start[o], cell_start[o + 1], false);
       }
     }
   };
-  // Each unordered pair of neighbouring cells once: the cell itself and its 13 "later" neighbours.
-  static constexpr int kForward[13][3] = {{0, 0, 1},  {0, 1, -1}, {0, 1, 0},  {0, 1, 1},  {1, -1, -1},
-                                          {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0},  {1, 0, 1},
-                                          {1, 1, -1}, {1, 1, 0},  {1, 1, 1}};
-  const int64_t step[3] = {int64_t{1} << 42, int64_t{1} << 21, 1};
-  for (size_t c = 0; c + 1 < cell_start.size(); ++c) {
-    link(cell_start[c], cell_start[c + 1], 0, cell_start[c + 1], true);
-    for (const auto& d : kForward) {
-      const uint64_t nk = static_cast<uint64_t>(static_cast<int64_t>(cell_key[c]) + d[0] * step[0] + d[1] * step[1] + d[2] * step[2]);
-      // Neighbours in +x or the same x-row lie after this cell in key order: search from here on.
-      auto it = std::lower_bound(cell_key.begin() + static_cast<long>(c) + 1, cell_key.end(), nk);
-      if (it == cell_key.end() || *it != nk) continue;
-      const size_t o = static_cast<size_t>(it - cell_key.begin());
-      link(cell_start[c], cell_start[c + 1], cell_start[o], cell_start[o + 1], false);
+
+  if (!scaled) {
+    std::vector<uint32_t> all(n);
+    std::iota(all.begin(), all.end(), 0u);
+    link_grid(all, r);
+  } else {
+    // Far ahead the tolerances grow (scales up to 2.5), and one grid sized for the largest made the
+    // near points, the densest, compare with 15 times the neighbours they can have: a change of
+    // cross-section (70,000 candidates) took 110-130 ms. Bands of scale instead, each in a grid sized
+    // for its own largest tolerance, with the points of lower bands that one of its points may reach
+    // (within that tolerance along the track, the first coordinate): every pair is looked at in the
+    // band of its larger scale, against its own tolerance, so the links are the same.
+    constexpr float kBand = 0.25f;
+    std::vector<int> band(n);
+    int bands = 0;
+    for (size_t i = 0; i < n; ++i) {
+      band[i] = std::max(0, static_cast<int>(std::floor((scales[i] - 1.0f) / kBand)));
+      bands = std::max(bands, band[i] + 1);
+    }
+    std::vector<uint32_t> in_band, with_lower;
+    std::vector<float> band_x;
+    for (int j = 0; j < bands; ++j) {
+      in_band.clear();
+      float kmax = 0;
+      for (size_t i = 0; i < n; ++i) {
+        if (band[i] != j) continue;
+        in_band.push_back(static_cast<uint32_t>(i));
+        kmax = std::max(kmax, scales[i]);
+      }
+      if (in_band.empty()) continue;
+      const float reach = r * kmax;
+      band_x.clear();
+      for (uint32_t i : in_band) band_x.push_back(q[i].x());
+      std::sort(band_x.begin(), band_x.end());
+      with_lower = in_band;
+      for (size_t i = 0; i < n; ++i) {
+        if (band[i] >= j) continue;
+        const float x = q[i].x();
+        const auto it = std::lower_bound(band_x.begin(), band_x.end(), x - reach);
+        if (it != band_x.end() && *it <= x + reach) with_lower.push_back(static_cast<uint32_t>(i));
+      }
+      link_grid(with_lower, reach);
     }
   }
 

@@ -2,7 +2,8 @@
 // link shorter than the tolerance (what PCL's EuclideanClusterExtraction computes with a k-d tree).
 // Here the neighbour search is a voxel grid of the tolerance's size (a fixed-radius search needs no
 // tree: every neighbour lies in the 27 cells around a point's cell), and the chains are joined with a
-// union-find, so the cost is one sort and a pass over neighbouring cell pairs.
+// union-find, so the cost is one sort and a pass over neighbouring cell pairs (per band of the
+// points' scales, below: each band in cells sized for its own tolerance).
 //
 // The metric may be anisotropic: the LiDAR's range noise lies along its beams, which run nearly along
 // the track when they graze the lining ahead, so a small object's points scatter along the track by

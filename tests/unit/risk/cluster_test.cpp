@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <set>
 
@@ -94,14 +95,23 @@ TEST(EuclideanCluster, SmallClustersAreDroppedAndLabelled) {
   EXPECT_EQ(euclidean_clusters(pts, cfg).members.size(), 1u);  // only the pair
 }
 
-TEST(EuclideanCluster, SameAsBruteForceOnRandomPoints) {
+// Without scales, and with scales growing along the track from 1 to 2.5 (range_scale far ahead: the
+// pairs are looked at in bands of scale, each pair against the mean of its two scales).
+class EuclideanClusterBruteForce : public ::testing::TestWithParam<bool> {};
+
+TEST_P(EuclideanClusterBruteForce, SameAsBruteForceOnRandomPoints) {
+  const bool scaled = GetParam();
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<float> u(-0.3f, 0.3f);
   std::vector<Eigen::Vector3f> pts;
   for (int i = 0; i < 600; ++i) pts.emplace_back(u(rng) * 4, u(rng), u(rng));
+  std::vector<float> scales;
+  if (scaled) {
+    for (const auto& p : pts) scales.push_back(std::clamp(1.0f + (p.x() + 0.6f) * 1.5f, 1.0f, 2.5f));
+  }
   ClusterConfig cfg;
   cfg.min_points = 1;
-  const auto c = euclidean_clusters(pts, cfg);
+  const auto c = euclidean_clusters(pts, cfg, {}, scales);
   // Brute force: connected components of the anisotropic neighbour graph.
   const float sx = static_cast<float>(cfg.tolerance_m / cfg.along_tolerance_m), r2 = static_cast<float>(cfg.tolerance_m * cfg.tolerance_m);
   std::vector<int> comp(pts.size(), -1);
@@ -117,7 +127,8 @@ TEST(EuclideanCluster, SameAsBruteForceOnRandomPoints) {
         if (comp[b] >= 0) continue;
         Eigen::Vector3f d = pts[a] - pts[b];
         d.x() *= sx;
-        if (d.squaredNorm() <= r2) {
+        const float k = scaled ? 0.5f * (scales[a] + scales[b]) : 1.0f;
+        if (d.squaredNorm() <= r2 * k * k) {
           comp[b] = ncomp;
           stack.push_back(b);
         }
@@ -131,7 +142,13 @@ TEST(EuclideanCluster, SameAsBruteForceOnRandomPoints) {
       EXPECT_EQ(comp[a] == comp[b], c.label[a] == c.label[b]) << a << " " << b;
     }
   }
+  // The draw joins some points and leaves others apart.
+  EXPECT_GT(ncomp, 20);
+  EXPECT_LT(ncomp, 590);
 }
+
+INSTANTIATE_TEST_SUITE_P(Scales, EuclideanClusterBruteForce, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& p) { return p.param ? "Scaled" : "Unscaled"; });
 
 }  // namespace
 }  // namespace tg::cluster
