@@ -305,7 +305,7 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     }
     double distance = z.clearance_m;
     if (!z.exact) {
-      distance = env.exact({z.y_m, z.z_m}).distance_m;
+      distance = env.exact({z.y_m, z.z_m}, z.contour).distance_m;
       ++r.refined_points;
     }
     const double proud = lining_m - distance;

@@ -229,13 +229,25 @@ SweptEnvelope::SweptEnvelope(EnvelopeConfig config) : config_(std::move(config))
 SweptEnvelope::~SweptEnvelope() = default;
 SweptEnvelope::SweptEnvelope(SweptEnvelope&&) noexcept = default;
 
-SweptEnvelope::Exact SweptEnvelope::exact(const Eigen::Vector2d& yz) const {
+SweptEnvelope::Exact SweptEnvelope::exact(const Eigen::Vector2d& yz, int hint) const {
+  // The nearest contour, the lowest index among equals. The hint first: a point inside a contour
+  // (a lining stepping into the envelope: tens of thousands of points) then rules out every other
+  // contour by its box, which is what made the exact distances a third of such a cycle.
   Exact best{std::numeric_limits<double>::infinity(), 0, -1};
-  for (size_t i = 0; i < frames_.size(); ++i) {
-    // The box distance bounds the distance to the contour from below.
-    if (box_distance(boxes_[i].first, boxes_[i].second, yz) >= best.distance_m) continue;
+  auto consider = [&](size_t i) {
+    // The box distance bounds the distance to the contour from below; a lower index wins a tie.
+    const double bound = box_distance(boxes_[i].first, boxes_[i].second, yz);
+    const bool before = best.contour >= 0 && static_cast<int>(i) < best.contour;
+    if (before ? bound > best.distance_m : bound >= best.distance_m) return;
     const auto c = frames_[i].at(yz);
-    if (c.signed_distance_m < best.distance_m) best = {c.signed_distance_m, c.u_m, static_cast<int>(i)};
+    if (c.signed_distance_m < best.distance_m || (before && c.signed_distance_m == best.distance_m)) {
+      best = {c.signed_distance_m, c.u_m, static_cast<int>(i)};
+    }
+  };
+  const bool hinted = hint >= 0 && hint < static_cast<int>(frames_.size());
+  if (hinted) consider(static_cast<size_t>(hint));
+  for (size_t i = 0; i < frames_.size(); ++i) {
+    if (!hinted || static_cast<int>(i) != hint) consider(i);
   }
   return best;
 }
@@ -358,7 +370,7 @@ SweepCounters SweptEnvelope::sweep(std::span<const densify::DensePoint> map, con
           continue;
         }
         if (d - kGridError_m < exact_below_m) {
-          const Exact e = exact(yz);
+          const Exact e = exact(yz, act);
           d = e.distance_m;
           u = e.u_m;
           act = e.contour;

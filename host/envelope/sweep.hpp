@@ -108,7 +108,8 @@ class SweptEnvelope {
     double u_m;
     int contour;
   };
-  Exact exact(const Eigen::Vector2d& yz) const;
+  // hint: the contour likely nearest (the grid's), tried first; the result does not depend on it.
+  Exact exact(const Eigen::Vector2d& yz, int hint = -1) const;
   // How far a grid clearance can be from the exact one (bilinear interpolation of a 1-Lipschitz field).
   static constexpr double kGridStep_m = 0.01;
   static constexpr double kGridError_m = kGridStep_m * 0.7072;
