@@ -68,6 +68,21 @@ TEST(EnvelopeSweep, TrackCoordinatesFollowTheCurve) {
       EXPECT_NEAR((track_from_vehicle(v, kappa) - t).norm(), 0.0, 1e-9);
     }
   }
+  // Railway radii (5000 m and more, either way), where the series of the arc is used: the same as the
+  // arc's own formula, and the same round trip.
+  for (double k : {1.0 / 5000, -1.0 / 5000, 1.0 / 7000, -1.0 / 20000}) {
+    for (double s : {-25.0, -3.0, 0.5, 10.0, 25.0}) {
+      for (double y : {-3.0, 0.0, 2.5}) {
+        const Eigen::Vector3d t(s, y, 7.1);
+        const Eigen::Vector3d v = vehicle_from_track(t, k);
+        const Eigen::Vector3d back = track_from_vehicle(v, k);
+        EXPECT_NEAR((back - t).norm(), 0.0, 1e-9) << k << " " << s << " " << y;
+        const double r = 1.0 / k, rho = std::copysign(std::hypot(v.x(), v.y() - r), r);
+        const Eigen::Vector3d exact(std::atan2(v.x() / rho, (r - v.y()) / rho) * r, r - rho, v.z());
+        EXPECT_NEAR((back - exact).norm(), 0.0, 1e-9) << k << " " << s << " " << y;
+      }
+    }
+  }
   // The centre line 20 m along a 300 m curve is 0.667 m to the left of the vehicle's x axis.
   const Eigen::Vector3d v = vehicle_from_track({20, 0, 0}, kappa);
   EXPECT_NEAR(v.y(), 300.0 * (1 - std::cos(20.0 / 300.0)), 1e-9);
