@@ -389,6 +389,14 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
         }
         planned_against = planned->second.joint;
         Plan plan = planned->second.plan;
+        if (!fresh && plan.feasible && pose_clearance(o.profile_yz_m, envelope_, plan.retraction_mm) < plan_margin) {
+          // Not the case while every planned obstacle is remembered (remember() above); should that
+          // ever change, this obstacle is planned on its own rather than given a plan that misses it.
+          auto joint = std::make_shared<std::vector<Eigen::Vector2f>>(o.profile_yz_m);
+          append_remembered(lo, hi, *joint);
+          planned_against = std::move(joint);
+          plan = plan_retraction(*planned_against, envelope_, plan_margin, config_.step_mm, config_.max_retraction_mm);
+        }
         // The least retraction may be out of reach before the obstacle is (a catenary frame's brace
         // seen 9.5 m ahead: the antenna 900 mm to go, 4.5 s at the arm's 0.2 m/s, with 3.4 s left);
         // then the pose reached soonest from where the arm is heading.
@@ -401,7 +409,8 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
         // and its maximum with the holds sent antenna 2 120 mm further for nothing, too late).
         bool beyond = false;
         for (size_t k = 0; k < envelope_.actuators.size(); ++k) beyond = beyond || plan.retraction_mm[k] > last_command_mm_[k];
-        auto& heading_clears = planned->second.heading_clears;
+        std::optional<bool> own_heading;  // for a joint of its own (above)
+        auto& heading_clears = planned_against == planned->second.joint ? planned->second.heading_clears : own_heading;
         if (plan.feasible && beyond && !heading_clears) {
           heading_clears = pose_clearance(*planned_against, envelope_, last_command_mm_) >= plan_margin;
         }
