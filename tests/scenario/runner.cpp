@@ -114,7 +114,7 @@ RunResult run_scenario(const RunSpec& spec) {
                                      std::to_string(200.0 * scale), "--summary-json", r.dir + "/arm-summary.json"},
                                     "arm");
   ChildProcess* hostp = start_process({test::bin("tg-host"), "--config", host_path, "--summary-json", r.dir + "/host-summary.json"}, "host");
-  ChildProcess* log_p = start_process({logger, "-q", "-f", "-c", "TG_OBSTACLES|TG_RISK|TG_ODOM|TG_ARM_STATE|TG_SIM_TRUTH", log}, "logger");
+  ChildProcess* log_p = start_process({logger, "-q", "-f", "-c", "TG_OBSTACLES|TG_RISK|TG_ODOM|TG_ARM_STATE|TG_EGO_MOTION|TG_SIM_TRUTH", log}, "logger");
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   // Every simulated source of the run shares this epoch: a little ahead, so that all have started.
   const int64_t epoch = clock::now_ns() + 700 * clock::kNsPerMs;
