@@ -79,14 +79,7 @@ class Poser {
  public:
   Poser(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env, double margin_m, int step_mm, int max_mm)
       : profile_(profile), env_(env), margin_m_(margin_m), step_mm_(step_mm), max_mm_(max_mm) {
-    for (const auto& act : env_.actuators) {
-      Eigen::Vector2d lo = act.contour_m.front(), hi = lo;
-      for (const auto& v : act.contour_m) {
-        lo = lo.cwiseMin(v);
-        hi = hi.cwiseMax(v);
-      }
-      boxes_.emplace_back(lo, hi);
-    }
+    for (const auto& act : env_.actuators) boxes_.push_back(envelope::bounding_box(act.contour_m));
     first_.assign(env_.actuators.size(), 0);
   }
 
@@ -125,16 +118,14 @@ class Poser {
   // time for this contour: the next pose tried usually fails by it too.
   double shortfall_m(size_t a, const Eigen::Vector2d& offset) const {
     const auto& contour = env_.actuators[a].contour_m;
-    const Eigen::Vector2d lo = boxes_[a].first + offset, hi = boxes_[a].second + offset;
+    const envelope::Box box{boxes_[a].lo + offset, boxes_[a].hi + offset};
     const size_t n = profile_.size();
     size_t& first = first_[a];
     for (size_t k = 0; k < n; ++k) {
       const size_t i = (first + k) % n;
       const Eigen::Vector2d p = profile_[i].cast<double>();
-      const double dy = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
-      const double dz = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
       // The box's distance bounds the contour's from below (outside the box).
-      if (margin_m_ > 0 && dy * dy + dz * dz >= margin_m_ * margin_m_) continue;
+      if (margin_m_ > 0 && envelope::box_distance2(box, p) >= margin_m_ * margin_m_) continue;
       const double c = envelope::signed_distance(contour, p - offset);
       if (c < margin_m_) {
         first = i;
@@ -148,7 +139,7 @@ class Poser {
   const envelope::EnvelopeConfig& env_;
   double margin_m_;
   int step_mm_, max_mm_;
-  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_;  // each contour's bounding box at the working position
+  std::vector<envelope::Box> boxes_;  // each contour's bounding box at the working position
   mutable std::vector<size_t> first_;                               // per contour: where the next scan starts
 };
 
@@ -295,7 +286,7 @@ std::optional<Plan> Decision::plan_for_superset(const PlanCache& plans, const st
   const std::vector<uint32_t>* best = nullptr;
   const Plan* best_plan = nullptr;
   for (const auto& [k, p] : plans) {
-    if (!p.joint || &k == &key || k.size() >= key.size() || (best && k.size() <= best->size())) continue;
+    if (k.size() >= key.size() || (best && k.size() <= best->size())) continue;
     if (!p.plan.feasible || p.plan.retraction_mm[0] != 0) continue;
     if (!std::includes(key.begin(), key.end(), k.begin(), k.end())) continue;
     best = &k;
@@ -378,11 +369,15 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
         for (size_t m = 0; m < memory_.size(); ++m) {
           if (memory_[m].hi_m >= lo && memory_[m].lo_m <= hi) key.push_back(static_cast<uint32_t>(m));
         }
+        // Its own profile and the remembered ones of key (what append_remembered(lo, hi) gives).
+        auto own_joint = [&] {
+          auto joint = std::make_shared<std::vector<Eigen::Vector2f>>(o.profile_yz_m);
+          for (uint32_t m : key) joint->insert(joint->end(), memory_[m].profile.begin(), memory_[m].profile.end());
+          return joint;
+        };
         auto [planned, fresh] = plans.try_emplace(key);
         if (fresh) {
-          auto joint = std::make_shared<std::vector<Eigen::Vector2f>>(o.profile_yz_m);
-          append_remembered(lo, hi, *joint);
-          planned->second.joint = std::move(joint);
+          planned->second.joint = own_joint();
           auto known = plan_for_superset(plans, planned->first, o.profile_yz_m, plan_margin);
           planned->second.plan = known ? *known : plan_retraction(*planned->second.joint, envelope_, plan_margin, config_.step_mm,
                                                                   config_.max_retraction_mm);
@@ -392,9 +387,7 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
         if (!fresh && plan.feasible && pose_clearance(o.profile_yz_m, envelope_, plan.retraction_mm) < plan_margin) {
           // Not the case while every planned obstacle is remembered (remember() above); should that
           // ever change, this obstacle is planned on its own rather than given a plan that misses it.
-          auto joint = std::make_shared<std::vector<Eigen::Vector2f>>(o.profile_yz_m);
-          append_remembered(lo, hi, *joint);
-          planned_against = std::move(joint);
+          planned_against = own_joint();
           plan = plan_retraction(*planned_against, envelope_, plan_margin, config_.step_mm, config_.max_retraction_mm);
         }
         // The least retraction may be out of reach before the obstacle is (a catenary frame's brace

@@ -1,6 +1,5 @@
 #include "host/envelope/arm_envelope.hpp"
 
-#include <algorithm>
 #include <limits>
 
 #include "common/config.hpp"
@@ -75,12 +74,7 @@ void ArmEnvelope::set_retraction_mm(const std::array<int32_t, 4>& r) {
     if (i > 0) offset += a.retract_direction * (r[i] * 1e-3);
     Polygon p = a.contour_m;
     for (auto& v : p) v += offset;
-    Eigen::Vector2d lo = p.front(), hi = p.front();
-    for (const auto& v : p) {
-      lo = lo.cwiseMin(v);
-      hi = hi.cwiseMax(v);
-    }
-    boxes_.emplace_back(lo, hi);
+    boxes_.push_back(bounding_box(p));
     posed_.push_back(std::move(p));
   }
 }
@@ -90,9 +84,7 @@ Clearance ArmEnvelope::clearance(const Eigen::Vector2d& yz) const {
   for (size_t i = 0; i < posed_.size(); ++i) {
     // A contour whose box is no nearer than the best so far cannot be nearer (features ask this for
     // every point of every obstacle: 70,000 at a change of cross-section).
-    const auto& [lo, hi] = boxes_[i];
-    const double dy = std::max({lo.x() - yz.x(), 0.0, yz.x() - hi.x()}), dz = std::max({lo.y() - yz.y(), 0.0, yz.y() - hi.y()});
-    const double box2 = dy * dy + dz * dz;  // > 0: outside the box, so outside the contour, and at least this far
+    const double box2 = box_distance2(boxes_[i], yz);  // > 0: outside the box, so outside the contour, and at least this far
     if (box2 > 0 && (best.plain_m < 0 || box2 >= best.plain_m * best.plain_m)) continue;
     const double d = signed_distance(posed_[i], yz);
     if (d < best.plain_m) best = {d, static_cast<int>(i)};

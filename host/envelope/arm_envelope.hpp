@@ -67,7 +67,7 @@ class ArmEnvelope {
  private:
   EnvelopeConfig config_;
   std::vector<Polygon> posed_;
-  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_;  // bounding box of each posed contour
+  std::vector<Box> boxes_;  // bounding box of each posed contour
 };
 
 }  // namespace tg::envelope

@@ -42,6 +42,15 @@ double signed_distance(const Polygon& poly, const Eigen::Vector2d& p) {
   return inside ? -best : best;
 }
 
+Box bounding_box(const Polygon& poly) {
+  Box b{poly.front(), poly.front()};
+  for (const auto& v : poly) {
+    b.lo = b.lo.cwiseMin(v);
+    b.hi = b.hi.cwiseMax(v);
+  }
+  return b;
+}
+
 std::optional<std::string> simple_polygon_problem(const Polygon& poly) {
   const size_t n = poly.size();
   if (n < 3) return "a contour needs at least 3 vertices, it has " + std::to_string(n);

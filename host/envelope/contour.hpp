@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -14,6 +15,19 @@ using Polygon = std::vector<Eigen::Vector2d>;  // vertices (y, z) in metres, eit
 
 // Signed distance from p to the polygon's boundary, negative when p is inside.
 double signed_distance(const Polygon& polygon, const Eigen::Vector2d& p);
+
+// Axis-aligned bounding box of the polygon's vertices.
+struct Box {
+  Eigen::Vector2d lo, hi;
+};
+Box bounding_box(const Polygon& polygon);
+// Squared distance from p to the box (0 inside it): a lower bound of the squared distance to anything
+// in the box, and p outside the box (> 0) is outside the polygon.
+inline double box_distance2(const Box& b, const Eigen::Vector2d& p) {
+  const double dy = std::max({b.lo.x() - p.x(), 0.0, p.x() - b.hi.x()});
+  const double dz = std::max({b.lo.y() - p.y(), 0.0, p.y() - b.hi.y()});
+  return dy * dy + dz * dz;
+}
 
 // Why the polygon is not a simple polygon (fewer than 3 vertices, repeated vertex, zero area, or two
 // edges that cross), or nothing when it is.

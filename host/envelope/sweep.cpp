@@ -19,20 +19,14 @@ constexpr double kCorridorMargin_m = 0.10;
 
 // Lower bound of the distance from p to anything inside the box [lo, hi].
 double box_distance(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, const Eigen::Vector2d& p) {
-  const double dy = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
-  const double dz = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
-  return std::sqrt(dy * dy + dz * dz);
+  return std::sqrt(box_distance2({lo, hi}, p));
 }
 
 std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_of(const std::vector<Polygon>& contours) {
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> out;
   for (const auto& c : contours) {
-    Eigen::Vector2d lo = c.front(), hi = c.front();
-    for (const auto& v : c) {
-      lo = lo.cwiseMin(v);
-      hi = hi.cwiseMax(v);
-    }
-    out.emplace_back(lo, hi);
+    const Box b = bounding_box(c);
+    out.emplace_back(b.lo, b.hi);
   }
   return out;
 }

@@ -22,7 +22,7 @@ target_link_libraries(tg_bench_pcl_cluster PUBLIC Eigen3::Eigen PRIVATE ${PCL_LI
 
 add_executable(tg-bench-risk bench_risk.cpp)
 target_link_libraries(tg-bench-risk PRIVATE tg_bench_pcl_cluster tg_risk_synthetic tg_host_core
-  tg_test_support nlohmann_json::nlohmann_json CLI11::CLI11 tg_build_flags)
+  nlohmann_json::nlohmann_json CLI11::CLI11 tg_build_flags)
 
 add_test(NAME tg_bench_risk_smoke COMMAND tg-bench-risk --smoke)
 set_tests_properties(tg_bench_risk_smoke PROPERTIES LABELS "bench;smoke" TIMEOUT 120)
