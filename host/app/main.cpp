@@ -20,6 +20,7 @@
 #include "common/clock.hpp"
 #include "common/heartbeat.hpp"
 #include "common/process.hpp"
+#include "host/app/age_histogram.hpp"
 #include "host/app/host_config.hpp"
 #include "host/decision/decision_log.hpp"
 #include "host/ego_motion/ego_motion_message.hpp"
@@ -88,6 +89,12 @@ int run_host(int argc, char** argv) {
   if (!cfg.pipeline.decision.log_path.empty()) decision_log = std::make_unique<decision::DecisionLog>(cfg.pipeline.decision.log_path);
   std::map<std::string, ingest::AssembledFrame> latest;
   ingest::InstantQueue instants_queue(head_ids, cfg.instants);
+  // Frames' age when assembled, and commands' age (from their frame's end) when handed to the link.
+  app::AgeHistogram frame_age, command_age;
+  auto queue_frame = [&](ingest::AssembledFrame f, int64_t now) {
+    frame_age.add(clock::now_ns() - (f.start_ns + f.duration_ns));
+    instants_queue.push(std::move(f), now);
+  };
 
   bus.subscribe<tg::lidar_chunk>(channel::kLidarPattern, [&](const std::string&, const tg::lidar_chunk& c, int64_t now) {
     if (!cfg.pipeline.head_end.count(c.head_id)) {
@@ -96,7 +103,7 @@ int run_host(int argc, char** argv) {
     }
     monitor.heard_head(c.head_id, now);
     std::string why;
-    for (auto& f : assembler.add(c, now, &why)) instants_queue.push(std::move(f), now);
+    for (auto& f : assembler.add(c, now, &why)) queue_frame(std::move(f), now);
     if (!why.empty()) spdlog::debug("chunk of head {} dropped: {}", c.head_id, why);
   });
   bus.subscribe<tg::odometry>(channel::kOdometry, [&](const std::string&, const tg::odometry& m, int64_t now) {
@@ -139,7 +146,7 @@ int run_host(int argc, char** argv) {
       process::sleep_ms(100);
     }
     const int64_t now = clock::monotonic_ns();
-    for (auto& f : assembler.flush(now)) instants_queue.push(std::move(f), now);
+    for (auto& f : assembler.flush(now)) queue_frame(std::move(f), now);
 
     std::array<int32_t, 4> retraction{};
     if (link) {
@@ -205,6 +212,7 @@ int run_host(int argc, char** argv) {
       // older than its limit by the fail-safe. (Aged from `now`, read before processing, it missed the
       // queueing, and on a loaded machine the arm was commanded seconds late.)
       const int64_t data_age_ns = std::max<int64_t>(0, clock::now_ns() - in.time_ns);
+      command_age.add(data_age_ns);
       if (link) link->set_command(output::to_host_command(last_cycle, ++sequence, verdict.reasons), clock::monotonic_ns() - data_age_ns);
       for (const auto& o : last_cycle.obstacles) summary.max_track_id = std::max<int64_t>(summary.max_track_id, o.track_id);
       if (decision_log) {
@@ -297,6 +305,11 @@ int run_host(int argc, char** argv) {
                summary.max_retraction_mm[1], summary.max_retraction_mm[2], summary.max_retraction_mm[3]);
   spdlog::info("summary: Modbus {} writes ({} fail-safe), {} reads, {} errors, {} connects; {} fail-safe episodes",
                st.writes, st.failsafe_writes, st.reads, st.errors, st.connects, summary.failsafe_episodes);
+  spdlog::info("summary: frame age on arrival median {} / p90 {} / max {} ms; command age median {} / p90 {} / max {} ms, "
+               "{} of {} older than {} ms",
+               frame_age.quantile_ms(0.5), frame_age.quantile_ms(0.9), frame_age.max_ms(), command_age.quantile_ms(0.5),
+               command_age.quantile_ms(0.9), command_age.max_ms(), command_age.older_than_ms(cfg.modbus.command_max_age_ms),
+               command_age.count(), cfg.modbus.command_max_age_ms);
   spdlog::info("summary: {} malformed LCM messages, {} chunks of unknown heads, {} odometry samples rejected",
                bus.malformed_total(), summary.unknown_head_chunks, summary.odometry_rejected);
   if (!summary_path.empty()) {
@@ -318,6 +331,13 @@ int run_host(int argc, char** argv) {
     j["max_retraction_mm"] = summary.max_retraction_mm;
     j["modbus"] = {{"writes", st.writes}, {"failsafe_writes", st.failsafe_writes}, {"reads", st.reads},
                    {"errors", st.errors}, {"connects", st.connects}, {"pipeline_stale", st.pipeline_stale}};
+    auto ages = [](const app::AgeHistogram& h) {
+      return nlohmann::json{{"count", h.count()}, {"median_ms", h.quantile_ms(0.5)}, {"p90_ms", h.quantile_ms(0.9)},
+                            {"max_ms", h.max_ms()}};
+    };
+    j["frame_age_on_arrival"] = ages(frame_age);
+    j["command_age"] = ages(command_age);
+    j["command_age"]["over_limit"] = command_age.older_than_ms(cfg.modbus.command_max_age_ms);
     j["failsafe_episodes"] = summary.failsafe_episodes;
     j["failsafe_reasons"] = summary.failsafe_reasons;
     j["ego_motion_status"] = summary.ego_status;

@@ -7,7 +7,7 @@ tg_add_test(tg_unit_firmware
 tg_add_test(tg_unit_host
   SOURCES host/frame_assembler_test.cpp host/contour_test.cpp host/decision_test.cpp
           host/failsafe_monitor_test.cpp host/odometry_buffer_test.cpp host/instant_queue_test.cpp host/host_config_test.cpp
-          host/arm_sim_test.cpp
+          host/arm_sim_test.cpp host/age_histogram_test.cpp
   LIBS tg_host_core tg_arm_sim_core tg_head_core LABELS unit)
 add_subdirectory(drivers)
 add_subdirectory(ego)
