@@ -17,6 +17,13 @@ if(NOT CLI11_FOUND)
   target_include_directories(CLI11::CLI11 INTERFACE ${CLI11_INCLUDE_DIR})
 endif()
 find_package(nlohmann_json 3 REQUIRED)
+# Qhull (reentrant C library, libqhull-dev): the convex hull that limits the box fit to the points
+# that can decide it. Debian ships no CMake package or pkg-config file for it.
+find_path(QHULL_R_INCLUDE_DIR libqhull_r/libqhull_r.h REQUIRED)
+find_library(QHULL_R_LIBRARY qhull_r REQUIRED)
+add_library(Qhull::qhull_r UNKNOWN IMPORTED)
+set_target_properties(Qhull::qhull_r PROPERTIES IMPORTED_LOCATION "${QHULL_R_LIBRARY}"
+  INTERFACE_INCLUDE_DIRECTORIES "${QHULL_R_INCLUDE_DIR}")
 
 # Java (for the lcm-spy types jar) is optional for a build, required for the lcm-spy test.
 find_package(Java COMPONENTS Development)

@@ -7,7 +7,7 @@ packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config clang lld libclang-rt-14-dev git
   # point clouds, maths, images
-  libpcl-dev libeigen3-dev libopencv-dev
+  libpcl-dev libeigen3-dev libopencv-dev libqhull-dev
   # transports and devices
   liblcm-dev liblcm-bin liblcm-java libjchart2d-java default-jdk-headless
   libmodbus-dev libaravis-dev aravis-tools libv4l-dev can-utils linuxptp libjpeg-dev

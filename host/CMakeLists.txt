@@ -33,7 +33,7 @@ add_library(tg_host_core STATIC
   app/host_config.cpp)
 target_include_directories(tg_host_core PUBLIC "${CMAKE_SOURCE_DIR}")
 target_link_libraries(tg_host_core PUBLIC tg_common tg_proto tg_lcm_types Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json tg_build_flags)
+  PRIVATE nlohmann_json::nlohmann_json Qhull::qhull_r tg_build_flags)
 
 add_library(tg_modbus_link STATIC output/modbus_link.cpp)
 target_link_libraries(tg_modbus_link PUBLIC tg_proto PRIVATE tg_common PkgConfig::MODBUS tg_build_flags)

@@ -29,6 +29,7 @@ HostConfig parse_host_config(config::Node& root) {
     a->finish();
   }
   c.frame_pairing_ms = static_cast<int>(root.integer("frame_pairing_ms", {0, 1000, "ms"}, c.frame_pairing_ms));
+  c.pipeline.detection.threads = static_cast<int>(root.integer("threads", {1, 64, "threads"}, 2));
   if (auto r = root.optional_map("roi")) c.pipeline.roi = roi::parse_roi_config(*r);
   if (auto e = root.optional_map("ego_motion")) c.pipeline.ego_motion = ego::parse_ego_motion_config(*e);
   if (auto d = root.optional_map("densify")) c.pipeline.window = densify::parse_window_config(*d);

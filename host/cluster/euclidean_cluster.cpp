@@ -74,10 +74,16 @@ Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterC
 
   UnionFind uf(n);
   // Links every pair of the points idx nearer than their tolerance, in a grid of cells of the given
-  // size (at least the largest tolerance among them).
+  // size (at least the largest tolerance among them). A change of cross-section puts tens of
+  // thousands of lining points into the zone, dozens to a cell: the points are copied in cell order
+  // (the scattered reads were the cost), and a pair of cells already joined into one cluster is not
+  // looked at again; the clusters, the connected components of the links, are the same.
   std::vector<std::pair<uint64_t, uint32_t>> keyed;
   std::vector<uint64_t> cell_key;
   std::vector<uint32_t> cell_start;
+  std::vector<Eigen::Vector3f> cq;  // points in cell order
+  std::vector<float> cs;            // their scales
+  std::vector<uint8_t> cell_whole;  // the cell's points all in one cluster (stays so: clusters only join)
   auto link_grid = [&](const std::vector<uint32_t>& idx, float cell) {
     const float inv = 1.0f / cell;
     keyed.resize(idx.size());
@@ -88,6 +94,12 @@ Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterC
                   idx[k]};
     }
     std::sort(keyed.begin(), keyed.end());
+    cq.resize(keyed.size());
+    cs.resize(scaled ? keyed.size() : 0);
+    for (size_t k = 0; k < keyed.size(); ++k) {
+      cq[k] = q[keyed[k].second];
+      if (scaled) cs[k] = scales[keyed[k].second];
+    }
     // Occupied cells: [start, end) ranges of keyed.
     cell_key.clear();
     cell_start.clear();
@@ -98,21 +110,59 @@ Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterC
       }
     }
     cell_start.push_back(static_cast<uint32_t>(keyed.size()));
-    auto link = [&](uint32_t a_begin, uint32_t a_end, uint32_t b_begin, uint32_t b_end, bool same) {
-      for (uint32_t a = a_begin; a < a_end; ++a) {
-        const uint32_t ia = keyed[a].second;
-        const Eigen::Vector3f& pa = q[ia];
-        for (uint32_t b = same ? a + 1 : b_begin; b < b_end; ++b) {
-          const uint32_t ib = keyed[b].second;
-          const float d2 = (q[ib] - pa).squaredNorm();
-          if (!scaled) {
-            if (d2 <= r2) uf.join(ia, ib);
-            continue;
-          }
-          const float k = 0.5f * (scales[ia] + scales[ib]);
-          if (d2 <= r2 * k * k) uf.join(ia, ib);
-        }
+    cell_whole.assign(cell_key.size(), 0);
+    UnionFind local(keyed.size());  // over cell order
+    auto near = [&](uint32_t a, uint32_t b) {
+      const float d2 = (cq[b] - cq[a]).squaredNorm();
+      if (!scaled) return d2 <= r2;
+      const float k = 0.5f * (cs[a] + cs[b]);
+      return d2 <= r2 * k * k;
+    };
+    auto whole = [&](size_t c) {
+      if (cell_whole[c]) return true;
+      const uint32_t root = local.find(cell_start[c]);
+      for (uint32_t a = cell_start[c] + 1; a < cell_start[c + 1]; ++a)
+        if (local.find(a) != root) return false;
+      cell_whole[c] = 1;
+      return true;
+    };
+    auto link_cells = [&](size_t c, size_t o) {
+      const uint32_t a0 = cell_start[c], a1 = cell_start[c + 1], b0 = cell_start[o], b1 = cell_start[o + 1];
+      const bool wa = whole(c), wb = whole(o);
+      if (wa && wb) {
+        if (local.find(a0) == local.find(b0)) return;
+        // One link joins the two.
+        for (uint32_t a = a0; a < a1; ++a)
+          for (uint32_t b = b0; b < b1; ++b)
+            if (near(a, b)) return local.join(a, b);
+        return;
       }
+      if (wb) {
+        // Each point of this cell needs one link into the other's cluster, none once it is in it.
+        for (uint32_t a = a0; a < a1; ++a) {
+          if (local.find(a) == local.find(b0)) continue;
+          for (uint32_t b = b0; b < b1; ++b)
+            if (near(a, b)) {
+              local.join(a, b);
+              break;
+            }
+        }
+        return;
+      }
+      if (wa) {
+        for (uint32_t b = b0; b < b1; ++b) {
+          if (local.find(b) == local.find(a0)) continue;
+          for (uint32_t a = a0; a < a1; ++a)
+            if (near(a, b)) {
+              local.join(a, b);
+              break;
+            }
+        }
+        return;
+      }
+      for (uint32_t a = a0; a < a1; ++a)
+        for (uint32_t b = b0; b < b1; ++b)
+          if (near(a, b)) local.join(a, b);
     };
     // Each unordered pair of neighbouring cells once: the cell itself and its 13 "later" neighbours.
     static constexpr int kForward[13][3] = {{0, 0, 1},  {0, 1, -1}, {0, 1, 0},  {0, 1, 1},  {1, -1, -1},
@@ -120,15 +170,20 @@ Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterC
                                             {1, 1, -1}, {1, 1, 0},  {1, 1, 1}};
     const int64_t step[3] = {int64_t{1} << 42, int64_t{1} << 21, 1};
     for (size_t c = 0; c + 1 < cell_start.size(); ++c) {
-      link(cell_start[c], cell_start[c + 1], 0, cell_start[c + 1], true);
+      for (uint32_t a = cell_start[c]; a < cell_start[c + 1]; ++a)
+        for (uint32_t b = a + 1; b < cell_start[c + 1]; ++b)
+          if (near(a, b)) local.join(a, b);
       for (const auto& d : kForward) {
         const uint64_t nk = static_cast<uint64_t>(static_cast<int64_t>(cell_key[c]) + d[0] * step[0] + d[1] * step[1] + d[2] * step[2]);
         // Neighbours in +x or the same x-row lie after this cell in key order: search from here on.
         auto it = std::lower_bound(cell_key.begin() + static_cast<long>(c) + 1, cell_key.end(), nk);
         if (it == cell_key.end() || *it != nk) continue;
-        const size_t o = static_cast<size_t>(it - cell_key.begin());
-        link(cell_start[c], cell_start[c + 1], cell_start[o], cell_start[o + 1], false);
+        link_cells(c, static_cast<size_t>(it - cell_key.begin()));
       }
+    }
+    for (uint32_t k = 0; k < keyed.size(); ++k) {
+      const uint32_t root = local.find(k);
+      if (root != k) uf.join(keyed[k].second, keyed[root].second);
     }
   };
 

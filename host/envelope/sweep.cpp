@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "common/parallel.hpp"
+
 namespace tg::envelope {
 namespace {
 
@@ -267,9 +269,10 @@ SweptEnvelope::PointClearance SweptEnvelope::classify(const Eigen::Vector3d& p, 
 }
 
 SweepCounters SweptEnvelope::sweep(std::span<const densify::DensePoint> map, const PathPrediction& path, double watch_m,
-                                   double exact_below_m, std::vector<ZonePoint>& out, std::vector<ZonePoint>* corridor_out) const {
-  SweepCounters n;
-  n.points = static_cast<int64_t>(map.size());
+                                   double exact_below_m, std::vector<ZonePoint>& out, std::vector<ZonePoint>* corridor_out,
+                                   int threads) const {
+  SweepCounters total;
+  total.points = static_cast<int64_t>(map.size());
   const double kappa = std::abs(path.curvature_per_m) < kStraight ? 0.0 : path.curvature_per_m;
   const bool forward = path.direction >= 0, reverse = path.direction <= 0;
   const bool use_grid = watch_m <= kGridMargin_m - 2 * kGridStep_m;
@@ -291,13 +294,14 @@ SweepCounters SweptEnvelope::sweep(std::span<const densify::DensePoint> map, con
   const double z_lo = box_lo.y(), z_hi = box_hi.y();
   const double y_lo = box_lo.x() - slack_y, y_hi = box_hi.x() + slack_y;
   // A point the working zone does not want may still block a retraction.
-  auto in_corridor = [&](size_t i, const Eigen::Vector3d& t, int8_t dir, double ahead) {
+  auto in_corridor = [&](SweepCounters& n, std::vector<ZonePoint>* dst_corridor, size_t i, const Eigen::Vector3d& t,
+                         int8_t dir, double ahead) {
     if (!corridor) return;
     double d = 0, u = 0;
     int act = -1;
     if (!corridor_grid_->lookup(t.y(), t.z(), &d, &u, &act) || d - kCorridorError_m > config_.margin_m) return;
     ++n.corridor;
-    corridor_out->push_back({static_cast<uint32_t>(i), dir, -1, map[i].frame_slot, false, static_cast<float>(t.x()),
+    dst_corridor->push_back({static_cast<uint32_t>(i), dir, -1, map[i].frame_slot, false, static_cast<float>(t.x()),
                              static_cast<float>(ahead), static_cast<float>(t.y()), static_cast<float>(t.z()), static_cast<float>(d), 0.0f});
   };
 
@@ -315,94 +319,119 @@ SweepCounters SweptEnvelope::sweep(std::span<const densify::DensePoint> map, con
   const float frear_lo = reverse ? static_cast<float>(rear_lo - slack_x - kWiden) : INFINITY;
   const float frear_hi = reverse ? static_cast<float>(rear_hi + slack_x + kWiden) : -INFINITY;
   constexpr size_t kBlock = 1024;
-  std::array<uint32_t, kBlock> kept;
-  std::array<ZonePoint, kBlock> found;
-  for (size_t b0 = 0; b0 < map.size(); b0 += kBlock) {
-    const size_t b1 = std::min(map.size(), b0 + kBlock);
-    size_t nk = 0;
-    for (size_t i = b0; i < b1; ++i) {
-      const Eigen::Vector3f& pf = map[i].xyz_m;
-      const float px = pf.x(), py = pf.y() - half_kappa * pf.x() * pf.x(), pz = pf.z();
-      const bool in = (pz >= fz_lo) & (pz <= fz_hi) & (py >= fy_lo) & (py <= fy_hi) &
-                      (((px > ffront_lo) & (px < ffront_hi)) | ((px > frear_lo) & (px < frear_hi)));
-      const bool bad = !std::isfinite(px + py + pz);
-      kept[nk] = static_cast<uint32_t>(i);
-      nk += in | bad;
-    }
-    size_t nf = 0;  // of the block's points, those in the zone so far (found), appended to out at its end
-    for (size_t k = 0; k < nk; ++k) {
-      const size_t i = kept[k];
-      const Eigen::Vector3f& pf = map[i].xyz_m;
-      if (!pf.allFinite()) {
-        ++n.non_finite;
-        continue;
+  // The points [from, to) (whole blocks), appended in map order.
+  auto scan = [&](size_t from, size_t to, SweepCounters& n, std::vector<ZonePoint>& dst, std::vector<ZonePoint>* dst_corridor) {
+    std::array<uint32_t, kBlock> kept;
+    std::array<ZonePoint, kBlock> found;
+    for (size_t b0 = from; b0 < to; b0 += kBlock) {
+      const size_t b1 = std::min(to, b0 + kBlock);
+      size_t nk = 0;
+      for (size_t i = b0; i < b1; ++i) {
+        const Eigen::Vector3f& pf = map[i].xyz_m;
+        const float px = pf.x(), py = pf.y() - half_kappa * pf.x() * pf.x(), pz = pf.z();
+        const bool in = (pz >= fz_lo) & (pz <= fz_hi) & (py >= fy_lo) & (py <= fy_hi) &
+                        (((px > ffront_lo) & (px < ffront_hi)) | ((px > frear_lo) & (px < frear_hi)));
+        const bool bad = !std::isfinite(px + py + pz);
+        kept[nk] = static_cast<uint32_t>(i);
+        nk += in | bad;
       }
-      const double x = pf.x(), y = pf.y(), z = pf.z();
-      if (z < z_lo || z > z_hi) continue;
-      const bool maybe_front = forward && x > front_lo - slack_x && x < front_hi + slack_x;
-      const bool maybe_rear = reverse && x < rear_hi + slack_x && x > rear_lo - slack_x;
-      if (!maybe_front && !maybe_rear) continue;
-      const double y_path = y - 0.5 * kappa * x * x;  // lateral offset from the curving path, 2nd order
-      if (y_path < y_lo || y_path > y_hi) continue;
-      // On a curve a cheap look at the approximate cross-section position first: most points are far.
-      double d = 0, u = 0;
-      int act = -1;
-      if (use_grid && grid_->coarse_bound(y_path, z) - kGridError_m - slack_y > watch_m &&
-          (!corridor || corridor_grid_->coarse_bound(y_path, z) - kCorridorError_m - slack_y > config_.margin_m)) {
-        continue;
-      }
-
-      const Eigen::Vector3d t = kappa == 0.0 ? Eigen::Vector3d(x, y, z) : track_from_vehicle({x, y, z}, kappa);
-      int8_t dir = 0;
-      double ahead = 0;
-      if (forward && t.x() >= front_lo && t.x() <= front_hi) {
-        dir = 1;
-        ahead = t.x() - config_.arm_front_x_m;
-      } else if (reverse && t.x() <= rear_hi && t.x() >= rear_lo) {
-        dir = -1;
-        ahead = config_.arm_rear_x_m - t.x();
-      } else {
-        continue;
-      }
-      ++n.ahead;
-      const Eigen::Vector2d yz(t.y(), t.z());
-      bool is_exact = false;
-      if (use_grid) {
-        if (!grid_->lookup(t.y(), t.z(), &d, &u, &act) || d - kGridError_m > watch_m) {  // beyond the grid: beyond watch
-          in_corridor(i, t, dir, ahead);
+      size_t nf = 0;  // of the block's points, those in the zone so far (found), appended to out at its end
+      for (size_t k = 0; k < nk; ++k) {
+        const size_t i = kept[k];
+        const Eigen::Vector3f& pf = map[i].xyz_m;
+        if (!pf.allFinite()) {
+          ++n.non_finite;
           continue;
         }
-        if (d - kGridError_m < exact_below_m) {
-          const Exact e = exact(yz, act);
+        const double x = pf.x(), y = pf.y(), z = pf.z();
+        if (z < z_lo || z > z_hi) continue;
+        const bool maybe_front = forward && x > front_lo - slack_x && x < front_hi + slack_x;
+        const bool maybe_rear = reverse && x < rear_hi + slack_x && x > rear_lo - slack_x;
+        if (!maybe_front && !maybe_rear) continue;
+        const double y_path = y - 0.5 * kappa * x * x;  // lateral offset from the curving path, 2nd order
+        if (y_path < y_lo || y_path > y_hi) continue;
+        // On a curve a cheap look at the approximate cross-section position first: most points are far.
+        double d = 0, u = 0;
+        int act = -1;
+        if (use_grid && grid_->coarse_bound(y_path, z) - kGridError_m - slack_y > watch_m &&
+            (!corridor || corridor_grid_->coarse_bound(y_path, z) - kCorridorError_m - slack_y > config_.margin_m)) {
+          continue;
+        }
+
+        const Eigen::Vector3d t = kappa == 0.0 ? Eigen::Vector3d(x, y, z) : track_from_vehicle({x, y, z}, kappa);
+        int8_t dir = 0;
+        double ahead = 0;
+        if (forward && t.x() >= front_lo && t.x() <= front_hi) {
+          dir = 1;
+          ahead = t.x() - config_.arm_front_x_m;
+        } else if (reverse && t.x() <= rear_hi && t.x() >= rear_lo) {
+          dir = -1;
+          ahead = config_.arm_rear_x_m - t.x();
+        } else {
+          continue;
+        }
+        ++n.ahead;
+        const Eigen::Vector2d yz(t.y(), t.z());
+        bool is_exact = false;
+        if (use_grid) {
+          if (!grid_->lookup(t.y(), t.z(), &d, &u, &act) || d - kGridError_m > watch_m) {  // beyond the grid: beyond watch
+            in_corridor(n, dst_corridor, i, t, dir, ahead);
+            continue;
+          }
+          if (d - kGridError_m < exact_below_m) {
+            const Exact e = exact(yz, act);
+            d = e.distance_m;
+            u = e.u_m;
+            act = e.contour;
+            is_exact = true;
+          }
+        } else {
+          if (box_distance(lo_, hi_, yz) > watch_m) {
+            in_corridor(n, dst_corridor, i, t, dir, ahead);
+            continue;
+          }
+          const Exact e = exact(yz);
           d = e.distance_m;
           u = e.u_m;
           act = e.contour;
           is_exact = true;
         }
-      } else {
-        if (box_distance(lo_, hi_, yz) > watch_m) {
-          in_corridor(i, t, dir, ahead);
+        if (d > watch_m) {
+          in_corridor(n, dst_corridor, i, t, dir, ahead);
           continue;
         }
-        const Exact e = exact(yz);
-        d = e.distance_m;
-        u = e.u_m;
-        act = e.contour;
-        is_exact = true;
+        ++n.watched;
+        n.exact += is_exact;
+        found[nf++] = {static_cast<uint32_t>(i), dir, static_cast<int8_t>(act), map[i].frame_slot, is_exact,
+                       static_cast<float>(t.x()), static_cast<float>(ahead), static_cast<float>(t.y()), static_cast<float>(t.z()),
+                       static_cast<float>(d), static_cast<float>(u)};
       }
-      if (d > watch_m) {
-        in_corridor(i, t, dir, ahead);
-        continue;
-      }
-      ++n.watched;
-      n.exact += is_exact;
-      found[nf++] = {static_cast<uint32_t>(i), dir, static_cast<int8_t>(act), map[i].frame_slot, is_exact,
-                     static_cast<float>(t.x()), static_cast<float>(ahead), static_cast<float>(t.y()), static_cast<float>(t.z()),
-                     static_cast<float>(d), static_cast<float>(u)};
+      dst.insert(dst.end(), found.begin(), found.begin() + static_cast<long>(nf));
     }
-    out.insert(out.end(), found.begin(), found.begin() + static_cast<long>(nf));
+  };
+  // In parts on `threads` workers, each into its own lists, joined in map order: the same lists.
+  const size_t blocks = (map.size() + kBlock - 1) / kBlock;
+  const size_t parts = std::min(blocks, static_cast<size_t>(std::max(1, threads)));
+  if (parts <= 1) {
+    scan(0, map.size(), total, out, corridor_out);
+    return total;
   }
-  return n;
+  std::vector<SweepCounters> part_n(parts);
+  std::vector<std::vector<ZonePoint>> part_out(parts), part_corridor(parts);
+  parallel_for(parts, threads, [&](size_t k, int) {
+    const size_t from = std::min(map.size(), blocks * k / parts * kBlock), to = std::min(map.size(), blocks * (k + 1) / parts * kBlock);
+    scan(from, to, part_n[k], part_out[k], corridor ? &part_corridor[k] : nullptr);
+  });
+  for (size_t k = 0; k < parts; ++k) {
+    total.non_finite += part_n[k].non_finite;
+    total.ahead += part_n[k].ahead;
+    total.watched += part_n[k].watched;
+    total.exact += part_n[k].exact;
+    total.corridor += part_n[k].corridor;
+    out.insert(out.end(), part_out[k].begin(), part_out[k].end());
+    if (corridor) corridor_out->insert(corridor_out->end(), part_corridor[k].begin(), part_corridor[k].end());
+  }
+  return total;
 }
 
 }  // namespace tg::envelope

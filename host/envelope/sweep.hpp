@@ -84,9 +84,11 @@ class SweptEnvelope {
   // signed distance; the others (which only feed the lining model) the grid's.
   // corridor_out (optional): the other points of the zone ahead that lie in an actuator's retraction
   // corridor (within the margin): what a retraction must not run into (clearance_m: grid distance to
-  // the nearest corridor, contour -1, u 0).
+  // the nearest corridor, contour -1, u 0). threads: the map is swept in that many parts at once
+  // (common/parallel.hpp), with the same result.
   SweepCounters sweep(std::span<const densify::DensePoint> map, const PathPrediction& path, double watch_m,
-                      double exact_below_m, std::vector<ZonePoint>& out, std::vector<ZonePoint>* corridor_out = nullptr) const;
+                      double exact_below_m, std::vector<ZonePoint>& out, std::vector<ZonePoint>* corridor_out = nullptr,
+                      int threads = 1) const;
   // The retraction corridors: per actuator, the convex hull of its contour over every retraction of
   // the arm and of itself up to corridor_travel_m. Empty when the travel is 0.
   const std::vector<Polygon>& corridors() const { return corridors_; }

@@ -10,6 +10,7 @@
 #include <unordered_set>
 
 #include "common/config.hpp"
+#include "common/parallel.hpp"
 
 namespace tg::features {
 namespace {
@@ -173,141 +174,155 @@ FeatureConfig parse_feature_config(config::Node& n) {
   return c;
 }
 
-std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context& ctx, const FeatureConfig& cfg) {
-  std::vector<Obstacle> out;
-  out.reserve(clusters.members.size());
+namespace {
+
+// One worker's buffers, reused from cluster to cluster.
+struct Scratch {
   std::vector<Eigen::Vector3d> xyz;
   std::vector<double> clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of;
   std::vector<Eigen::Vector2f> section_yz;
-  for (const auto& members : clusters.members) {
-    Obstacle o;
-    o.points = static_cast<int>(members.size());
-    xyz.clear();
-    clearance.clear();
-    clearance_now.clear();
-    proud.clear();
-    sigma.clear();
-    seed_proud.clear();
-    ahead_of.clear();
-    double s_lo = INFINITY, s_hi = -INFINITY, ahead = INFINITY;
-    double sy = 0, sz = 0, ss = 0;
-    bool intrusion_only = true;
-    // Least-squares slope of the height above the lining along the track (anchor wires rise).
-    double sum_s = 0, sum_s2 = 0, sum_h = 0, sum_sh = 0;
-    int dir_sum = 0;
-    std::array<int, 4> per_actuator{};
-    std::vector<std::pair<float, Eigen::Vector2f>> section;  // (clearance, y z)
-    for (uint32_t m : members) {
-      const auto& cand = ctx.candidates[m];
-      const auto& z = ctx.zone[cand.zone_index];
-      const Eigen::Vector3d p = ctx.map[z.index].xyz_m.cast<double>();
-      xyz.push_back(p);
-      // A point that only the lining's noise carried inside the margin stands for the lining there:
-      // the clearance of a surface beyond the margin is not that of its noise's near tail (a transition
-      // 49 mm from the antennas was reported at 25 mm in every cycle). Not beside the mast (actuator
-      // 0), where the filter's "lining" is whatever is there.
-      const double noise_m = cand.lining_noise && cand.actuator != 0 ? cand.proud_m : 0.0f;
-      clearance.push_back(cand.clearance_m + noise_m);
-      clearance_now.push_back(ctx.envelope->clearance_now_m(z.y_m, z.z_m) + noise_m);
-      proud.push_back(cand.proud_m);
-      if (cand.seed) seed_proud.push_back(cand.proud_m);
-      sigma.push_back(cand.lining_sigma_m);
-      if (cand.seed) intrusion_only = intrusion_only && cand.intrusion;
-      s_lo = std::min(s_lo, static_cast<double>(z.s_m));
-      s_hi = std::max(s_hi, static_cast<double>(z.s_m));
-      ahead = std::min(ahead, static_cast<double>(z.ahead_m));
-      ahead_of.push_back(z.ahead_m);
-      sy += z.y_m;
-      sz += z.z_m;
-      ss += z.s_m;
-      sum_s += z.s_m;
-      sum_s2 += static_cast<double>(z.s_m) * z.s_m;
-      const double height_here = cand.proud_m;
-      sum_h += height_here;
-      sum_sh += z.s_m * height_here;
-      dir_sum += z.direction;
-      ++per_actuator[static_cast<size_t>(std::clamp<int>(cand.actuator, 0, 3))];
-      section.emplace_back(clearance.back(), Eigen::Vector2f(z.y_m, z.z_m));
-    }
-    const double n = static_cast<double>(members.size());
-    o.direction = static_cast<int8_t>(dir_sum >= 0 ? 1 : -1);
-    o.actuator = static_cast<int>(std::max_element(per_actuator.begin(), per_actuator.end()) - per_actuator.begin());
-    o.min_m = o.max_m = xyz.front();
-    for (const auto& p : xyz) {
-      o.centroid_m += p;
-      o.min_m = o.min_m.cwiseMin(p);
-      o.max_m = o.max_m.cwiseMax(p);
-    }
-    o.centroid_m /= n;
-    o.lateral_m = sy / n;
-    o.vertical_m = sz / n;
-    o.distance_ahead_m = ahead;
-    o.chainage_near_m = ctx.chainage_m + s_lo;
-    o.chainage_far_m = ctx.chainage_m + s_hi;
-    o.chainage_m = ctx.chainage_m + ss / n;
-    // A cluster whose clearances spread no more than the range noise is one surface at one distance
-    // (the lining standing inwards, a face parallel to the envelope): its median is the unbiased
-    // estimate. Otherwise the nearest part counts: a low quantile, which noise biases low (safe side).
-    const double noise_m = median(sigma);
-    const double centre_m = median(clearance);
-    std::vector<double> dev;
-    for (double c : clearance) dev.push_back(std::abs(c - centre_m));
-    const bool flat = clearance.size() >= 30 && 1.4826 * median(dev) <= cfg.flat_spread * noise_m;
-    if (flat) {
-      o.clearance_m = centre_m;
-      o.clearance_now_m = median(clearance_now);
-    } else {
-      o.clearance_m = low_quantile(clearance, cfg.clearance_quantile, cfg.clearance_rank);
-      o.clearance_now_m = low_quantile(clearance_now, cfg.clearance_quantile, cfg.clearance_rank);
-    }
-    // Its top: the most proud of its points (the same robust quantile as the clearance).
-    std::vector<double> neg_proud;
-    for (double p : proud) neg_proud.push_back(-p);
-    o.height_m = std::max(0.0, -low_quantile(neg_proud, cfg.clearance_quantile, cfg.clearance_rank));
-    o.box = fit_box(xyz);
+};
 
-    // The lining's normal at the obstacle (vehicle frame: the path's heading turns it on a curve).
-    const Eigen::Vector2d n_yz = towards_envelope(*ctx.envelope, {o.lateral_m, o.vertical_m});
-    const double heading = ctx.curvature_per_m * (ss / n);
-    const Eigen::Vector3d normal = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0, n_yz.x(), n_yz.y());
-    const double proud_median = median(seed_proud.empty() ? proud : seed_proud);
-    const bool on_lining = !intrusion_only || proud_median >= cfg.lining_like_m;
-    const VolumeEstimate shape = estimate_volume(xyz, on_lining ? normal : Eigen::Vector3d::Zero(), o.height_m);
-    o.volume_m3 = shape.volume_m3;
-
-    const double along = s_hi - s_lo;
-    const double across = o.box.extent_m[1];
-    const double slope = slope_of(n, sum_s, sum_s2, sum_h, sum_sh);
-    o.obstacle_class = classify(o, along, across, slope, proud_median, intrusion_only, cfg);
-    // A compact object stands on the lining beside the antennas; beside the arm's mast (actuator 0,
-    // a metre and more from the lining) the "lining" of the filter's cells is whatever surface is
-    // there, often the anchor's wires themselves, and moving a fragment of them "half its height off
-    // that lining" put it 0.46 m below the wire it was on (a false alarm in the anchor scenario).
-    const bool beside_lining = o.actuator != 0;
-    if (o.obstacle_class == tg::obstacle::CLASS_RAISED_OBJECT && on_lining && beside_lining && n_yz.squaredNorm() > 0.5) {
-      // Its across width: the box's extent across the track and the lining normal.
-      const Eigen::Vector3d across_dir = normal.cross(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitX()).normalized();
-      across_of.clear();
-      for (const auto& p : xyz) across_of.push_back(p.dot(across_dir));
-      const CompactShape d = compact_shape(ahead_of, proud, across_of, noise_m, cfg.front_quantile);
-      o.volume_m3 = d.height_m * d.across_m * d.thickness_m * (d.round.value_or(shape.round) ? kPi / 4 : 1.0);
-      // Ahead is along the direction of travel; the path's heading turns it on a curve.
-      const Eigen::Vector3d forward = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(o.direction, 0, 0);
-      o.centroid_m += d.along_m * forward + d.normal_m * normal;
-      o.chainage_m += d.along_m * o.direction;
-      o.lateral_m += d.normal_m * n_yz.x();
-      o.vertical_m += d.normal_m * n_yz.y();
-    }
-    // The profile: the cross-section covered, nearest points first (they set the retraction), without
-    // those nearer than the robust clearance (noise, as for the clearance itself).
-    std::sort(section.begin(), section.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    size_t skip = 0;
-    while (skip + 1 < section.size() && section[skip].first < o.clearance_m - 1e-6) ++skip;
-    section_yz.clear();
-    for (size_t k = skip; k < section.size(); ++k) section_yz.push_back(section[k].second);
-    cover_section(section_yz, o.profile_yz_m);
-    out.push_back(std::move(o));
+Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, const FeatureConfig& cfg, Scratch& scratch) {
+  auto& [xyz, clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of, section_yz] = scratch;
+  Obstacle o;
+  o.points = static_cast<int>(members.size());
+  xyz.clear();
+  clearance.clear();
+  clearance_now.clear();
+  proud.clear();
+  sigma.clear();
+  seed_proud.clear();
+  ahead_of.clear();
+  double s_lo = INFINITY, s_hi = -INFINITY, ahead = INFINITY;
+  double sy = 0, sz = 0, ss = 0;
+  bool intrusion_only = true;
+  // Least-squares slope of the height above the lining along the track (anchor wires rise).
+  double sum_s = 0, sum_s2 = 0, sum_h = 0, sum_sh = 0;
+  int dir_sum = 0;
+  std::array<int, 4> per_actuator{};
+  std::vector<std::pair<float, Eigen::Vector2f>> section;  // (clearance, y z)
+  for (uint32_t m : members) {
+    const auto& cand = ctx.candidates[m];
+    const auto& z = ctx.zone[cand.zone_index];
+    const Eigen::Vector3d p = ctx.map[z.index].xyz_m.cast<double>();
+    xyz.push_back(p);
+    // A point that only the lining's noise carried inside the margin stands for the lining there:
+    // the clearance of a surface beyond the margin is not that of its noise's near tail (a transition
+    // 49 mm from the antennas was reported at 25 mm in every cycle). Not beside the mast (actuator
+    // 0), where the filter's "lining" is whatever is there.
+    const double noise_m = cand.lining_noise && cand.actuator != 0 ? cand.proud_m : 0.0f;
+    clearance.push_back(cand.clearance_m + noise_m);
+    clearance_now.push_back(ctx.envelope->clearance_now_m(z.y_m, z.z_m) + noise_m);
+    proud.push_back(cand.proud_m);
+    if (cand.seed) seed_proud.push_back(cand.proud_m);
+    sigma.push_back(cand.lining_sigma_m);
+    if (cand.seed) intrusion_only = intrusion_only && cand.intrusion;
+    s_lo = std::min(s_lo, static_cast<double>(z.s_m));
+    s_hi = std::max(s_hi, static_cast<double>(z.s_m));
+    ahead = std::min(ahead, static_cast<double>(z.ahead_m));
+    ahead_of.push_back(z.ahead_m);
+    sy += z.y_m;
+    sz += z.z_m;
+    ss += z.s_m;
+    sum_s += z.s_m;
+    sum_s2 += static_cast<double>(z.s_m) * z.s_m;
+    const double height_here = cand.proud_m;
+    sum_h += height_here;
+    sum_sh += z.s_m * height_here;
+    dir_sum += z.direction;
+    ++per_actuator[static_cast<size_t>(std::clamp<int>(cand.actuator, 0, 3))];
+    section.emplace_back(clearance.back(), Eigen::Vector2f(z.y_m, z.z_m));
   }
+  const double n = static_cast<double>(members.size());
+  o.direction = static_cast<int8_t>(dir_sum >= 0 ? 1 : -1);
+  o.actuator = static_cast<int>(std::max_element(per_actuator.begin(), per_actuator.end()) - per_actuator.begin());
+  o.min_m = o.max_m = xyz.front();
+  for (const auto& p : xyz) {
+    o.centroid_m += p;
+    o.min_m = o.min_m.cwiseMin(p);
+    o.max_m = o.max_m.cwiseMax(p);
+  }
+  o.centroid_m /= n;
+  o.lateral_m = sy / n;
+  o.vertical_m = sz / n;
+  o.distance_ahead_m = ahead;
+  o.chainage_near_m = ctx.chainage_m + s_lo;
+  o.chainage_far_m = ctx.chainage_m + s_hi;
+  o.chainage_m = ctx.chainage_m + ss / n;
+  // A cluster whose clearances spread no more than the range noise is one surface at one distance
+  // (the lining standing inwards, a face parallel to the envelope): its median is the unbiased
+  // estimate. Otherwise the nearest part counts: a low quantile, which noise biases low (safe side).
+  const double noise_m = median(sigma);
+  const double centre_m = median(clearance);
+  std::vector<double> dev;
+  for (double c : clearance) dev.push_back(std::abs(c - centre_m));
+  const bool flat = clearance.size() >= 30 && 1.4826 * median(dev) <= cfg.flat_spread * noise_m;
+  if (flat) {
+    o.clearance_m = centre_m;
+    o.clearance_now_m = median(clearance_now);
+  } else {
+    o.clearance_m = low_quantile(clearance, cfg.clearance_quantile, cfg.clearance_rank);
+    o.clearance_now_m = low_quantile(clearance_now, cfg.clearance_quantile, cfg.clearance_rank);
+  }
+  // Its top: the most proud of its points (the same robust quantile as the clearance).
+  std::vector<double> neg_proud;
+  for (double p : proud) neg_proud.push_back(-p);
+  o.height_m = std::max(0.0, -low_quantile(neg_proud, cfg.clearance_quantile, cfg.clearance_rank));
+  const std::vector<Eigen::Vector3d> support = box_support(xyz);
+  o.box = fit_box(xyz, support);
+
+  // The lining's normal at the obstacle (vehicle frame: the path's heading turns it on a curve).
+  const Eigen::Vector2d n_yz = towards_envelope(*ctx.envelope, {o.lateral_m, o.vertical_m});
+  const double heading = ctx.curvature_per_m * (ss / n);
+  const Eigen::Vector3d normal = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0, n_yz.x(), n_yz.y());
+  const double proud_median = median(seed_proud.empty() ? proud : seed_proud);
+  const bool on_lining = !intrusion_only || proud_median >= cfg.lining_like_m;
+  const VolumeEstimate shape = estimate_volume(xyz, support, on_lining ? normal : Eigen::Vector3d::Zero(), o.height_m);
+  o.volume_m3 = shape.volume_m3;
+
+  const double along = s_hi - s_lo;
+  const double across = o.box.extent_m[1];
+  const double slope = slope_of(n, sum_s, sum_s2, sum_h, sum_sh);
+  o.obstacle_class = classify(o, along, across, slope, proud_median, intrusion_only, cfg);
+  // A compact object stands on the lining beside the antennas; beside the arm's mast (actuator 0,
+  // a metre and more from the lining) the "lining" of the filter's cells is whatever surface is
+  // there, often the anchor's wires themselves, and moving a fragment of them "half its height off
+  // that lining" put it 0.46 m below the wire it was on (a false alarm in the anchor scenario).
+  const bool beside_lining = o.actuator != 0;
+  if (o.obstacle_class == tg::obstacle::CLASS_RAISED_OBJECT && on_lining && beside_lining && n_yz.squaredNorm() > 0.5) {
+    // Its across width: the box's extent across the track and the lining normal.
+    const Eigen::Vector3d across_dir = normal.cross(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitX()).normalized();
+    across_of.clear();
+    for (const auto& p : xyz) across_of.push_back(p.dot(across_dir));
+    const CompactShape d = compact_shape(ahead_of, proud, across_of, noise_m, cfg.front_quantile);
+    o.volume_m3 = d.height_m * d.across_m * d.thickness_m * (d.round.value_or(shape.round) ? kPi / 4 : 1.0);
+    // Ahead is along the direction of travel; the path's heading turns it on a curve.
+    const Eigen::Vector3d forward = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(o.direction, 0, 0);
+    o.centroid_m += d.along_m * forward + d.normal_m * normal;
+    o.chainage_m += d.along_m * o.direction;
+    o.lateral_m += d.normal_m * n_yz.x();
+    o.vertical_m += d.normal_m * n_yz.y();
+  }
+  // The profile: the cross-section covered, nearest points first (they set the retraction), without
+  // those nearer than the robust clearance (noise, as for the clearance itself).
+  std::sort(section.begin(), section.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  size_t skip = 0;
+  while (skip + 1 < section.size() && section[skip].first < o.clearance_m - 1e-6) ++skip;
+  section_yz.clear();
+  for (size_t k = skip; k < section.size(); ++k) section_yz.push_back(section[k].second);
+  cover_section(section_yz, o.profile_yz_m);
+  return o;
+}
+
+}  // namespace
+
+std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context& ctx, const FeatureConfig& cfg, int threads) {
+  std::vector<Obstacle> out(clusters.members.size());
+  std::vector<Scratch> scratch(static_cast<size_t>(std::max(1, threads)));
+  parallel_for(out.size(), threads, [&](size_t k, int worker) {
+    out[k] = describe_one(clusters.members[k], ctx, cfg, scratch[static_cast<size_t>(worker)]);
+  });
   return out;
 }
 

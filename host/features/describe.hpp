@@ -56,8 +56,10 @@ struct Context {
   double curvature_per_m = 0;   // of the predicted path
 };
 
-// One obstacle per cluster, in cluster order.
-std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context& context, const FeatureConfig& config);
+// One obstacle per cluster, in cluster order; the clusters are described on `threads` workers
+// (common/parallel.hpp: the same obstacles for any number).
+std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context& context, const FeatureConfig& config,
+                               int threads = 1);
 
 // A cable or a wire far ahead is seen as a row of short fragments (a few points each, 0.1-0.4 m
 // long), each of which alone looks like a bolt or a frame part. Thin fragments (across <= thin_m) that

@@ -2,9 +2,14 @@
 
 #include <Eigen/Eigenvalues>
 
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <vector>
 
@@ -62,6 +67,16 @@ void order_axes(Eigen::Matrix3d& axes, Eigen::Vector3d& extent) {
   extent = e2;
 }
 
+// Below this many points the hull costs more than it saves: qhull's set-up alone is ~100 us, and the
+// 192 box evaluations over 150 points about as much.
+constexpr size_t kHullFrom = 150;
+
+// Where qhull writes its complaints about degenerate input (answered by using every point).
+FILE* qhull_messages() {
+  static FILE* sink = std::fopen("/dev/null", "w");
+  return sink;
+}
+
 // Volume of the min/max box of the points in the frame `axes` (columns).
 double box_volume(std::span<const Eigen::Vector3d> pts, const Eigen::Matrix3d& axes) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = Eigen::Vector3d::Constant(-INFINITY);
@@ -102,10 +117,37 @@ Eigen::Matrix3d refine_axes(std::span<const Eigen::Vector3d> pts, Eigen::Matrix3
 
 }  // namespace
 
-OrientedBox fit_box(std::span<const Eigen::Vector3d> pts) {
+std::vector<Eigen::Vector3d> box_support(std::span<const Eigen::Vector3d> pts) {
+  std::vector<Eigen::Vector3d> all(pts.begin(), pts.end());
+  if (pts.size() < kHullFrom || qhull_messages() == nullptr) return all;
+  std::vector<coordT> coords;
+  coords.reserve(3 * pts.size());
+  for (const auto& p : pts) coords.insert(coords.end(), {p.x(), p.y(), p.z()});
+  qhT qh_storage;
+  qhT* qh = &qh_storage;
+  qh_zero(qh, qhull_messages());
+  char options[] = "qhull";
+  const int exit_code = qh_new_qhull(qh, 3, static_cast<int>(pts.size()), coords.data(), False, options, nullptr,
+                                     qhull_messages());
+  std::vector<Eigen::Vector3d> hull;
+  if (exit_code == 0) {
+    vertexT* vertex;
+    FORALLvertices {
+      const int id = qh_pointid(qh, vertex->point);
+      if (id >= 0 && static_cast<size_t>(id) < pts.size()) hull.push_back(pts[static_cast<size_t>(id)]);
+    }
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int still_long = 0, total_long = 0;
+  qh_memfreeshort(qh, &still_long, &total_long);
+  // A flat or collinear cluster has no 3D hull: every point may decide the box.
+  return exit_code == 0 && hull.size() >= 4 ? hull : all;
+}
+
+OrientedBox fit_box(std::span<const Eigen::Vector3d> pts, std::span<const Eigen::Vector3d> support) {
   OrientedBox b = pca_box(pts);
   if (pts.size() < 4) return b;
-  Eigen::Matrix3d axes = refine_axes(pts, b.axes, {true, true, true});
+  Eigen::Matrix3d axes = refine_axes(support, b.axes, {true, true, true});
   Eigen::Vector3d lo, hi;
   for (int k = 0; k < 3; ++k) {
     const Span s = span_along(pts, axes.col(k), b.centre_m);
@@ -151,7 +193,8 @@ bool round_cross_section(std::span<const Eigen::Vector2d> uv, double w, double h
   return rho[rho.size() / 2] < kRoundRadius;
 }
 
-VolumeEstimate estimate_volume(std::span<const Eigen::Vector3d> pts, const Eigen::Vector3d& lining_normal, double height_m) {
+VolumeEstimate estimate_volume(std::span<const Eigen::Vector3d> pts, std::span<const Eigen::Vector3d> support,
+                               const Eigen::Vector3d& lining_normal, double height_m) {
   VolumeEstimate v;
   if (pts.size() < 2) return v;
   Eigen::Matrix3d axes;      // columns: the frame the object is measured in
@@ -176,7 +219,7 @@ VolumeEstimate estimate_volume(std::span<const Eigen::Vector3d> pts, const Eigen
     axes.col(0) = a1;
     axes.col(1) = n.cross(a1);
     axes.col(2) = n;
-    axes = refine_axes(pts, axes, {false, false, true});  // turn about the normal only
+    axes = refine_axes(support, axes, {false, false, true});  // turn about the normal only
     normal_axis = 2;
     origin = mean;
     for (int k = 0; k < 3; ++k) {
@@ -187,7 +230,7 @@ VolumeEstimate estimate_volume(std::span<const Eigen::Vector3d> pts, const Eigen
     // The base is the lining, hidden behind the object: the height runs from it to the top.
     lo[2] = std::min(lo[2], hi[2] - std::max(0.0, height_m));
   } else {
-    const OrientedBox b = fit_box(pts);
+    const OrientedBox b = fit_box(pts, support);
     axes = b.axes;
     origin = b.centre_m;
     for (int k = 0; k < 3; ++k) {

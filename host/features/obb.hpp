@@ -16,6 +16,7 @@
 #include <Eigen/Geometry>
 
 #include <span>
+#include <vector>
 
 namespace tg::features {
 
@@ -27,11 +28,17 @@ struct OrientedBox {
   Eigen::Quaterniond rotation() const { return Eigen::Quaterniond(axes); }  // frame <- box
 };
 
+// The points that decide the min/max box in every frame: the vertices of their convex hull (qhull),
+// a few dozen of a lining patch's thousands. Every point when there are few, or when they are flat
+// (no 3D hull). The box search below evaluates ~200 frames, each over these points only.
+std::vector<Eigen::Vector3d> box_support(std::span<const Eigen::Vector3d> points_m);
+
 // PCA box: axes from the covariance's eigenvectors, extents from the points' span along them.
 OrientedBox pca_box(std::span<const Eigen::Vector3d> points_m);
 // The PCA box, then turned by small rotations while it gets smaller (PCA's axes are a few degrees off
 // when two spreads are alike, e.g. a 12 x 10 cm cross-section). What the pipeline reports.
-OrientedBox fit_box(std::span<const Eigen::Vector3d> points_m);
+// support_m: box_support(points_m), or points_m itself (the same box, slower).
+OrientedBox fit_box(std::span<const Eigen::Vector3d> points_m, std::span<const Eigen::Vector3d> support_m);
 
 struct VolumeEstimate {
   double volume_m3 = 0;
@@ -41,9 +48,9 @@ struct VolumeEstimate {
 
 // Volume of an object from its points. lining_normal (unit, pointing out of the lining towards the
 // tunnel axis) and height_m (its top's height above the lining) are given when the object stands on
-// the lining; without them (normal zero) the PCA box is the frame.
-VolumeEstimate estimate_volume(std::span<const Eigen::Vector3d> points_m, const Eigen::Vector3d& lining_normal,
-                               double height_m);
+// the lining; without them (normal zero) the fitted box is the frame. support_m as for fit_box.
+VolumeEstimate estimate_volume(std::span<const Eigen::Vector3d> points_m, std::span<const Eigen::Vector3d> support_m,
+                               const Eigen::Vector3d& lining_normal, double height_m);
 
 // The cross-section test alone: (u, v) points in a plane, centred on the box of extents (w, h).
 bool round_cross_section(std::span<const Eigen::Vector2d> uv, double w_m, double h_m);

@@ -20,7 +20,7 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
   ws.zone.clear();
   ws.corridor.clear();
   // Exact distances are left to the filter, for the few points that may be candidates.
-  d.sweep = env.sweep(map, path, watch_m, 0.0, ws.zone, &ws.corridor);
+  d.sweep = env.sweep(map, path, watch_m, 0.0, ws.zone, &ws.corridor, cfg.threads);
   if (d.sweep.non_finite > 0) {
     // A map with NaNs comes from a broken stage upstream: no guess, the caller commands the fail-safe.
     d.problem = "dense map has " + std::to_string(d.sweep.non_finite) + " non-finite point(s)";
@@ -53,7 +53,7 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
   d.clusters = static_cast<int>(clusters.members.size());
   // 4. Features of each cluster.
   features::Context ctx{map, ws.zone, d.filter.candidates, &env, chainage_m, path.curvature_per_m};
-  d.obstacles = features::describe(clusters, ctx, cfg.features);
+  d.obstacles = features::describe(clusters, ctx, cfg.features, cfg.threads);
   features::absorb_blend_shadows(d.obstacles, cfg.features.shadow_reach_m);
   features::classify_chains(d.obstacles, cfg.features);
   // 5. Blockers: clusters in the retraction corridors (noise-free by the same clustering).

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <random>
+#include <string>
 #include <set>
 
 #include "tests/unit/risk/synthetic_tunnel.hpp"
@@ -96,15 +97,28 @@ TEST(EuclideanCluster, SmallClustersAreDroppedAndLabelled) {
 }
 
 // Without scales, and with scales growing along the track from 1 to 2.5 (range_scale far ahead: the
-// pairs are looked at in bands of scale, each pair against the mean of its two scales).
-class EuclideanClusterBruteForce : public ::testing::TestWithParam<bool> {};
+// pairs are looked at in bands of scale, each pair against the mean of its two scales). Sparse
+// points, and dense patches among them (dozens of points to a cell, as the lining at a change of
+// cross-section: cells already joined are skipped there).
+struct BruteForceCase {
+  bool scaled;
+  bool dense;
+};
+class EuclideanClusterBruteForce : public ::testing::TestWithParam<BruteForceCase> {};
 
 TEST_P(EuclideanClusterBruteForce, SameAsBruteForceOnRandomPoints) {
-  const bool scaled = GetParam();
+  const bool scaled = GetParam().scaled;
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<float> u(-0.3f, 0.3f);
   std::vector<Eigen::Vector3f> pts;
   for (int i = 0; i < 600; ++i) pts.emplace_back(u(rng) * 4, u(rng), u(rng));
+  if (GetParam().dense) {
+    // Six patches of 700 points, 24 cm along, 6 cm across, 1 cm deep (8 x 6 cm in the metric).
+    for (int patch = 0; patch < 6; ++patch) {
+      const Eigen::Vector3f centre(u(rng) * 4, u(rng), u(rng));
+      for (int i = 0; i < 700; ++i) pts.push_back(centre + Eigen::Vector3f(u(rng) * 0.4f, u(rng) * 0.1f, u(rng) / 60));
+    }
+  }
   std::vector<float> scales;
   if (scaled) {
     for (const auto& p : pts) scales.push_back(std::clamp(1.0f + (p.x() + 0.6f) * 1.5f, 1.0f, 2.5f));
@@ -147,8 +161,12 @@ TEST_P(EuclideanClusterBruteForce, SameAsBruteForceOnRandomPoints) {
   EXPECT_LT(ncomp, 590);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scales, EuclideanClusterBruteForce, ::testing::Values(false, true),
-                         [](const ::testing::TestParamInfo<bool>& p) { return p.param ? "Scaled" : "Unscaled"; });
+INSTANTIATE_TEST_SUITE_P(Scales, EuclideanClusterBruteForce,
+                         ::testing::Values(BruteForceCase{false, false}, BruteForceCase{true, false}, BruteForceCase{false, true},
+                                           BruteForceCase{true, true}),
+                         [](const ::testing::TestParamInfo<BruteForceCase>& p) {
+                           return std::string(p.param.scaled ? "Scaled" : "Unscaled") + (p.param.dense ? "Dense" : "Sparse");
+                         });
 
 }  // namespace
 }  // namespace tg::cluster

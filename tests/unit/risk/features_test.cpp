@@ -32,7 +32,7 @@ TEST(OrientedBox, RotatedBoxGivesItsAxesAndEdges) {
   const OrientedBox pca = pca_box(pts);
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(pca.extent_m[k], size[k], 0.005) << k;
   // Refined (what the pipeline reports): edges within 1 mm.
-  const OrientedBox b = fit_box(pts);
+  const OrientedBox b = fit_box(pts, box_support(pts));
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(b.extent_m[k], size[k], 0.001) << k;
   EXPECT_NEAR((b.centre_m - centre).norm(), 0.0, 0.005);
   // Axes: the box's own, up to sign (within 1 degree).
@@ -43,6 +43,44 @@ TEST(OrientedBox, RotatedBoxGivesItsAxesAndEdges) {
   EXPECT_NEAR((b.rotation() * Eigen::Vector3d::UnitX() - b.axes.col(0)).norm(), 0, 1e-9);
 }
 
+// The hull's vertices decide every min/max box: along any direction, the extreme of the support is
+// the extreme of all the points; and the box fitted over them is the box fitted over all points.
+TEST(OrientedBox, TheHullsVerticesGiveTheSameBoxAsEveryPoint) {
+  struct Case {
+    const char* name;
+    std::vector<Eigen::Vector3d> pts;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"box", risk_test::sample_box_surface({0.30, 0.12, 0.10}, 4000, 0.0005, 3)});
+  cases.push_back({"bar", risk_test::sample_bar_surface({10, 0, 7}, Eigen::Vector3d(1, 0.3, 0.1), 0.6, 0.02, 3000, 0.0003, 9)});
+  cases.push_back({"lining patch", {}});  // 2 x 0.5 m of lining with 2 mm noise: thin, nearly flat
+  for (int i = 0; i < 2000; ++i) {
+    const double u = std::fmod(i * 0.618034, 1.0), v = std::fmod(i * 0.414214, 1.0);
+    cases.back().pts.emplace_back(10 + 2 * u, 0.5 * v, 7 + 0.002 * std::sin(i * 12.9898));
+  }
+  cases.push_back({"flat", {}});  // exactly planar: no 3D hull, every point is kept
+  for (int i = 0; i < 400; ++i) cases.back().pts.emplace_back(std::fmod(i * 0.618034, 1.0), std::fmod(i * 0.414214, 1.0), 0.0);
+  for (const auto& c : cases) {
+    const auto support = box_support(c.pts);
+    ASSERT_GE(support.size(), 4u) << c.name;
+    ASSERT_LE(support.size(), c.pts.size()) << c.name;
+    for (int d = 0; d < 200; ++d) {
+      const Eigen::Vector3d dir(std::sin(d * 1.3) * std::cos(d * 0.7), std::sin(d * 1.3) * std::sin(d * 0.7), std::cos(d * 1.3));
+      double all_max = -INFINITY, support_max = -INFINITY;
+      for (const auto& p : c.pts) all_max = std::max(all_max, p.dot(dir));
+      for (const auto& p : support) support_max = std::max(support_max, p.dot(dir));
+      EXPECT_NEAR(support_max, all_max, 1e-12) << c.name << " direction " << d;
+    }
+    const OrientedBox a = fit_box(c.pts, c.pts), b = fit_box(c.pts, support);
+    EXPECT_NEAR((a.extent_m - b.extent_m).norm(), 0, 1e-9) << c.name;
+    EXPECT_NEAR((a.centre_m - b.centre_m).norm(), 0, 1e-9) << c.name;
+    EXPECT_NEAR((a.axes - b.axes).norm(), 0, 1e-9) << c.name;
+  }
+  // A lining patch's thousands of points come down to a few dozen.
+  EXPECT_LT(box_support(cases[2].pts).size(), 200u);
+  EXPECT_EQ(box_support(cases[3].pts).size(), cases[3].pts.size());
+}
+
 TEST(Volume, CylinderVolumeWithinFivePercentWhereTheBoxIsOff27Percent) {
   // A 40 mm round bar, 0.6 m long, sampled all round (0.3 mm noise).
   const double r = 0.02, len = 0.6;
@@ -50,7 +88,7 @@ TEST(Volume, CylinderVolumeWithinFivePercentWhereTheBoxIsOff27Percent) {
   const auto pts = risk_test::sample_bar_surface({10, 0, 7}, Eigen::Vector3d(1, 0.3, 0.1), len, r, 3000, 0.0003, 9);
   const double box = pca_box(pts).volume_m3();
   EXPECT_NEAR(box / truth, 4 / kPi, 0.05);  // the box over-estimates a cylinder by 27 %
-  const VolumeEstimate v = estimate_volume(pts, Eigen::Vector3d::Zero(), 0);
+  const VolumeEstimate v = estimate_volume(pts, box_support(pts), Eigen::Vector3d::Zero(), 0);
   EXPECT_TRUE(v.round);
   EXPECT_NEAR(v.volume_m3 / truth, 1.0, 0.05);
 }
@@ -64,7 +102,7 @@ TEST(Volume, CableLyingOnTheLiningSeenFromOneSide) {
   // The PCA box of the visible half is 2r x r x L = 0.64 of the cylinder ...
   EXPECT_LT(pca_box(pts).volume_m3(), 0.75 * truth);
   // ... with the lining (its top is 2r out of the lining) the estimate is within 5 %.
-  const VolumeEstimate v = estimate_volume(pts, normal, 2 * r);
+  const VolumeEstimate v = estimate_volume(pts, box_support(pts), normal, 2 * r);
   EXPECT_TRUE(v.round);
   EXPECT_NEAR(v.volume_m3 / truth, 1.0, 0.05);
 }
@@ -72,7 +110,7 @@ TEST(Volume, CableLyingOnTheLiningSeenFromOneSide) {
 TEST(Volume, BoxIsNotRound) {
   const Eigen::Vector3d size(0.30, 0.12, 0.10);
   const auto pts = risk_test::sample_box_surface(size, 4000, 0.0005, 3);
-  const VolumeEstimate v = estimate_volume(pts, Eigen::Vector3d::Zero(), 0);
+  const VolumeEstimate v = estimate_volume(pts, box_support(pts), Eigen::Vector3d::Zero(), 0);
   EXPECT_FALSE(v.round);
   EXPECT_NEAR(v.volume_m3 / size.prod(), 1.0, 0.05);
 }
@@ -88,6 +126,46 @@ std::optional<Obstacle> largest_obstacle(const risk_test::Box& box) {
   const auto d = pipeline::detect_obstacles(map, env, {1, 0.0}, 100.0, pipeline::DetectionConfig{}, ws);
   if (d.obstacles.empty()) return std::nullopt;
   return *std::max_element(d.obstacles.begin(), d.obstacles.end(), [](const auto& a, const auto& b) { return a.points < b.points; });
+}
+
+// The host spreads the sweep and the features over its `threads`: the detection must not depend on
+// how many. Four brackets and a bar above the antennas, 4-16 m ahead (three or more obstacles), with
+// 1 and with 3 workers.
+TEST(Detection, TheSameOnAnyNumberOfThreads) {
+  risk_test::SceneConfig scene;
+  const double lining_z = 7.891;
+  for (double x0 : {4.0, 7.5, 11.0, 15.5}) scene.boxes.push_back({{x0, -0.02, lining_z - 0.12}, {x0 + 0.04, 0.02, lining_z + 0.02}});
+  scene.bars.push_back({{6.0, 0.4, 7.80}, 3.0, 0.02});
+  envelope::SweptEnvelope env(risk_test::demo_envelope());
+  const auto map = risk_test::make_dense_map(scene);
+  pipeline::DetectionConfig one, three;
+  three.threads = 3;
+  pipeline::DetectionWorkspace ws1, ws3;
+  const auto a = pipeline::detect_obstacles(map, env, {1, 1.0 / 6000}, 100.0, one, ws1);
+  const auto b = pipeline::detect_obstacles(map, env, {1, 1.0 / 6000}, 100.0, three, ws3);
+  EXPECT_EQ(a.sweep.watched, b.sweep.watched);
+  EXPECT_EQ(a.sweep.ahead, b.sweep.ahead);
+  EXPECT_EQ(a.sweep.corridor, b.sweep.corridor);
+  ASSERT_EQ(ws1.zone.size(), ws3.zone.size());
+  for (size_t k = 0; k < ws1.zone.size(); ++k) {
+    ASSERT_EQ(ws1.zone[k].index, ws3.zone[k].index) << k;
+    ASSERT_EQ(ws1.zone[k].clearance_m, ws3.zone[k].clearance_m) << k;
+  }
+  ASSERT_GE(a.obstacles.size(), 3u);
+  ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
+  for (size_t k = 0; k < a.obstacles.size(); ++k) {
+    const auto &x = a.obstacles[k], &y = b.obstacles[k];
+    EXPECT_EQ(x.points, y.points) << k;
+    EXPECT_EQ(x.obstacle_class, y.obstacle_class) << k;
+    EXPECT_EQ(x.centroid_m, y.centroid_m) << k;
+    EXPECT_EQ(x.box.extent_m, y.box.extent_m) << k;
+    EXPECT_EQ(x.box.axes, y.box.axes) << k;
+    EXPECT_EQ(x.volume_m3, y.volume_m3) << k;
+    EXPECT_EQ(x.clearance_m, y.clearance_m) << k;
+    EXPECT_EQ(x.clearance_now_m, y.clearance_now_m) << k;
+    EXPECT_EQ(x.profile_yz_m, y.profile_yz_m) << k;
+  }
+  ASSERT_EQ(a.blockers.size(), b.blockers.size());
 }
 
 TEST(Position, TallBracketIsReportedAtItsVolumesCentreNotAtItsPointsMean) {
