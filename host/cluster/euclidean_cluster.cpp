@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "common/config.hpp"
+#include "common/parallel.hpp"
 
 namespace tg::cluster {
 namespace {
@@ -60,7 +61,7 @@ float range_scale(const ClusterConfig& cfg, double ahead_m) {
 }
 
 Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterConfig& cfg, std::span<const uint8_t> seeds,
-                            std::span<const float> scales) {
+                            std::span<const float> scales, int threads) {
   Clusters out;
   const size_t n = pts.size();
   out.label.assign(n, -1);
@@ -78,13 +79,18 @@ Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterC
   // thousands of lining points into the zone, dozens to a cell: the points are copied in cell order
   // (the scattered reads were the cost), and a pair of cells already joined into one cluster is not
   // looked at again; the clusters, the connected components of the links, are the same.
-  std::vector<std::pair<uint64_t, uint32_t>> keyed;
-  std::vector<uint64_t> cell_key;
-  std::vector<uint32_t> cell_start;
-  std::vector<Eigen::Vector3f> cq;  // points in cell order
-  std::vector<float> cs;            // their scales
-  std::vector<uint8_t> cell_whole;  // the cell's points all in one cluster (stays so: clusters only join)
-  auto link_grid = [&](const std::vector<uint32_t>& idx, float cell) {
+  // A grid's buffers, and the joins it found: (point, point of the same cluster), global indices.
+  struct Grid {
+    std::vector<std::pair<uint64_t, uint32_t>> keyed;
+    std::vector<uint64_t> cell_key;
+    std::vector<uint32_t> cell_start;
+    std::vector<Eigen::Vector3f> cq;  // points in cell order
+    std::vector<float> cs;            // their scales
+    std::vector<uint8_t> cell_whole;  // the cell's points all in one cluster (stays so: clusters only join)
+    std::vector<std::pair<uint32_t, uint32_t>> joins;
+  };
+  auto link_grid = [&](const std::vector<uint32_t>& idx, float cell, Grid& g) {
+    auto& [keyed, cell_key, cell_start, cq, cs, cell_whole, joins] = g;
     const float inv = 1.0f / cell;
     keyed.resize(idx.size());
     for (size_t k = 0; k < idx.size(); ++k) {
@@ -181,16 +187,20 @@ Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterC
         link_cells(c, static_cast<size_t>(it - cell_key.begin()));
       }
     }
+    joins.clear();
     for (uint32_t k = 0; k < keyed.size(); ++k) {
       const uint32_t root = local.find(k);
-      if (root != k) uf.join(keyed[k].second, keyed[root].second);
+      if (root != k) joins.emplace_back(keyed[k].second, keyed[root].second);
     }
   };
 
+  // The point sets to link, each with its cell size (the largest tolerance among its points).
+  std::vector<std::vector<uint32_t>> sets;
+  std::vector<float> set_reach;
   if (!scaled) {
-    std::vector<uint32_t> all(n);
-    std::iota(all.begin(), all.end(), 0u);
-    link_grid(all, r);
+    sets.emplace_back(n);
+    std::iota(sets[0].begin(), sets[0].end(), 0u);
+    set_reach.push_back(r);
   } else {
     // Far ahead the tolerances grow (scales up to 2.5), and one grid sized for the largest made the
     // near points, the densest, compare with 15 times the neighbours they can have: a change of
@@ -205,31 +215,74 @@ Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterC
       band[i] = std::max(0, static_cast<int>(std::floor((scales[i] - 1.0f) / kBand)));
       bands = std::max(bands, band[i] + 1);
     }
-    std::vector<uint32_t> in_band, with_lower;
-    std::vector<float> band_x;
-    for (int j = 0; j < bands; ++j) {
-      in_band.clear();
+    sets.resize(static_cast<size_t>(bands));
+    set_reach.assign(static_cast<size_t>(bands), 0.0f);
+    parallel_for(static_cast<size_t>(bands), threads, [&](size_t jb, int) {
+      const int j = static_cast<int>(jb);
+      std::vector<uint32_t>& with_lower = sets[jb];
       float kmax = 0;
       for (size_t i = 0; i < n; ++i) {
         if (band[i] != j) continue;
-        in_band.push_back(static_cast<uint32_t>(i));
+        with_lower.push_back(static_cast<uint32_t>(i));
         kmax = std::max(kmax, scales[i]);
       }
-      if (in_band.empty()) continue;
+      if (with_lower.empty()) return;
       const float reach = r * kmax;
-      band_x.clear();
-      for (uint32_t i : in_band) band_x.push_back(q[i].x());
+      set_reach[jb] = reach;
+      std::vector<float> band_x;
+      for (uint32_t i : with_lower) band_x.push_back(q[i].x());
       std::sort(band_x.begin(), band_x.end());
-      with_lower = in_band;
       for (size_t i = 0; i < n; ++i) {
         if (band[i] >= j) continue;
         const float x = q[i].x();
         const auto it = std::lower_bound(band_x.begin(), band_x.end(), x - reach);
         if (it != band_x.end() && *it <= x + reach) with_lower.push_back(static_cast<uint32_t>(i));
       }
-      link_grid(with_lower, reach);
-    }
+    });
   }
+  // Linked on `threads` workers, a large set in slabs along the track: a slab takes the points from
+  // one reach before its start, so every pair near enough to link lies whole in the slab of its
+  // further point. The joins are made afterwards; the clusters do not depend on their order.
+  constexpr size_t kSlabFrom = 8000;
+  struct Item {
+    std::vector<uint32_t> points;
+    float reach;
+  };
+  std::vector<Item> items;
+  for (size_t k = 0; k < sets.size(); ++k) {
+    auto& set = sets[k];
+    if (set.empty()) continue;
+    const size_t slabs = threads > 1 && set.size() >= kSlabFrom ? static_cast<size_t>(threads) : 1;
+    if (slabs == 1) {
+      items.push_back({std::move(set), set_reach[k]});
+      continue;
+    }
+    std::vector<float> xs;
+    xs.reserve(set.size());
+    for (uint32_t i : set) xs.push_back(q[i].x());
+    std::vector<float> start(slabs, -INFINITY);
+    for (size_t t = 1; t < slabs; ++t) {
+      auto at = xs.begin() + static_cast<long>(t * xs.size() / slabs);
+      std::nth_element(xs.begin(), at, xs.end());
+      start[t] = *at;
+    }
+    std::sort(start.begin(), start.end());
+    const size_t first = items.size();
+    items.resize(first + slabs);
+    for (uint32_t i : set) {
+      const float x = q[i].x();
+      for (size_t t = 0; t < slabs; ++t) {
+        const bool before_end = t + 1 == slabs || x < start[t + 1];
+        // (a reach and a little: the pairs' own test rounds in float)
+        if (x >= start[t] - 1.001f * set_reach[k] && before_end) items[first + t].points.push_back(i);
+      }
+    }
+    for (size_t t = 0; t < slabs; ++t) items[first + t].reach = set_reach[k];
+  }
+  std::vector<Grid> grids(items.size());
+  parallel_for(items.size(), threads, [&](size_t k, int) { link_grid(items[k].points, items[k].reach, grids[k]); });
+  for (const auto& g : grids)
+    for (const auto& [a, b] : g.joins) uf.join(a, b);
 
   // Roots -> clusters, largest first; too small or too large are dropped.
   std::vector<uint32_t> size(n, 0), seeded(n, 0);

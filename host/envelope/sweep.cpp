@@ -416,11 +416,12 @@ SweepCounters SweptEnvelope::sweep(std::span<const densify::DensePoint> map, con
     scan(0, map.size(), total, out, corridor_out);
     return total;
   }
+  // The first part goes straight to the caller's lists.
   std::vector<SweepCounters> part_n(parts);
   std::vector<std::vector<ZonePoint>> part_out(parts), part_corridor(parts);
   parallel_for(parts, threads, [&](size_t k, int) {
     const size_t from = std::min(map.size(), blocks * k / parts * kBlock), to = std::min(map.size(), blocks * (k + 1) / parts * kBlock);
-    scan(from, to, part_n[k], part_out[k], corridor ? &part_corridor[k] : nullptr);
+    scan(from, to, part_n[k], k == 0 ? out : part_out[k], !corridor ? nullptr : k == 0 ? corridor_out : &part_corridor[k]);
   });
   for (size_t k = 0; k < parts; ++k) {
     total.non_finite += part_n[k].non_finite;

@@ -48,7 +48,7 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
     ws.seeds.push_back(c.seed ? 1 : 0);
     ws.scales.push_back(cluster::range_scale(cfg.cluster, z.ahead_m));
   }
-  cluster::Clusters clusters = cluster::euclidean_clusters(ws.cluster_points, cfg.cluster, ws.seeds, ws.scales);
+  cluster::Clusters clusters = cluster::euclidean_clusters(ws.cluster_points, cfg.cluster, ws.seeds, ws.scales, cfg.threads);
   cluster::merge_fragments(clusters, ws.cluster_points, cfg.cluster);
   d.clusters = static_cast<int>(clusters.members.size());
   // 4. Features of each cluster.
@@ -63,7 +63,7 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
     ws.cluster_points.emplace_back(z.s_m, z.y_m, z.z_m);
     ws.scales.push_back(cluster::range_scale(cfg.cluster, z.ahead_m));
   }
-  const cluster::Clusters blocking = cluster::euclidean_clusters(ws.cluster_points, cfg.cluster, {}, ws.scales);
+  const cluster::Clusters blocking = cluster::euclidean_clusters(ws.cluster_points, cfg.cluster, {}, ws.scales, cfg.threads);
   for (const auto& members : blocking.members) {
     features::Obstacle b;
     b.points = static_cast<int>(members.size());

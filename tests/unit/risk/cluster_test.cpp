@@ -113,10 +113,11 @@ TEST_P(EuclideanClusterBruteForce, SameAsBruteForceOnRandomPoints) {
   std::vector<Eigen::Vector3f> pts;
   for (int i = 0; i < 600; ++i) pts.emplace_back(u(rng) * 4, u(rng), u(rng));
   if (GetParam().dense) {
-    // Six patches of 700 points, 24 cm along, 6 cm across, 1 cm deep (8 x 6 cm in the metric).
-    for (int patch = 0; patch < 6; ++patch) {
+    // Twelve patches of 1000 points, 24 cm along, 6 cm across, 1 cm deep (8 x 6 cm in the metric):
+    // unscaled, more points than one worker links alone (the slabs along the track).
+    for (int patch = 0; patch < 12; ++patch) {
       const Eigen::Vector3f centre(u(rng) * 4, u(rng), u(rng));
-      for (int i = 0; i < 700; ++i) pts.push_back(centre + Eigen::Vector3f(u(rng) * 0.4f, u(rng) * 0.1f, u(rng) / 60));
+      for (int i = 0; i < 1000; ++i) pts.push_back(centre + Eigen::Vector3f(u(rng) * 0.4f, u(rng) * 0.1f, u(rng) / 60));
     }
   }
   std::vector<float> scales;
@@ -151,11 +152,21 @@ TEST_P(EuclideanClusterBruteForce, SameAsBruteForceOnRandomPoints) {
     ++ncomp;
   }
   ASSERT_EQ(static_cast<int>(c.members.size()), ncomp);
+  // The same partition: each component is one cluster and each cluster one component.
+  std::vector<int> label_of_comp(static_cast<size_t>(ncomp), -2), comp_of_label(c.members.size(), -2);
   for (size_t a = 0; a < pts.size(); ++a) {
-    for (size_t b = a + 1; b < pts.size(); ++b) {
-      EXPECT_EQ(comp[a] == comp[b], c.label[a] == c.label[b]) << a << " " << b;
-    }
+    ASSERT_GE(c.label[a], 0) << a;
+    int& l = label_of_comp[static_cast<size_t>(comp[a])];
+    int& k = comp_of_label[static_cast<size_t>(c.label[a])];
+    if (l == -2) l = c.label[a];
+    if (k == -2) k = comp[a];
+    ASSERT_EQ(l, c.label[a]) << "point " << a << ": its component is split";
+    ASSERT_EQ(k, comp[a]) << "point " << a << ": its cluster joins two components";
   }
+  // The bands of scale linked on three workers: the same clusters, in the same order.
+  const auto c3 = euclidean_clusters(pts, cfg, {}, scales, 3);
+  EXPECT_EQ(c3.label, c.label);
+  EXPECT_EQ(c3.members, c.members);
   // The draw joins some points and leaves others apart.
   EXPECT_GT(ncomp, 20);
   EXPECT_LT(ncomp, 590);
