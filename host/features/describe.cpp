@@ -137,6 +137,11 @@ Eigen::Vector2d towards_envelope(const envelope::SweptEnvelope& env, const Eigen
   return g.norm() > 1e-9 ? Eigen::Vector2d(g.normalized()) : Eigen::Vector2d::Zero();
 }
 
+// The lining itself (not proud of the local lining model) reaching into the envelope; see classify().
+bool lining_patch(bool intrusion_only, double proud_median_m, int actuator, const FeatureConfig& c) {
+  return intrusion_only && proud_median_m < c.lining_like_m && actuator != 0;
+}
+
 int8_t classify(const Obstacle& o, double along_m, double across_m, double slope, double proud_median_m,
                 bool intrusion_only, const FeatureConfig& c) {
   // The lining itself (not proud of the local lining model) reaching into the envelope, however little
@@ -144,7 +149,7 @@ int8_t classify(const Obstacle& o, double along_m, double across_m, double slope
   // Not beside the arm's mast (actuator 0): the lining is a metre and more from it, no change of
   // cross-section comes that near without meeting the antennas first, and the filter's "lining" there
   // is whatever is there (the anchor's wires were reported as cross-section changes).
-  if (intrusion_only && proud_median_m < c.lining_like_m && o.actuator != 0) return tg::obstacle::CLASS_CROSS_SECTION_CHANGE;
+  if (lining_patch(intrusion_only, proud_median_m, o.actuator, c)) return tg::obstacle::CLASS_CROSS_SECTION_CHANGE;
   if (along_m >= c.long_m && along_m >= c.elongation * across_m && across_m <= c.thin_m) {
     return std::abs(slope) > c.slope ? tg::obstacle::CLASS_ANCHOR_SECTION : tg::obstacle::CLASS_CABLE;
   }
@@ -269,17 +274,26 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   std::vector<double> neg_proud;
   for (double p : proud) neg_proud.push_back(-p);
   o.height_m = std::max(0.0, -low_quantile(neg_proud, cfg.clearance_quantile, cfg.clearance_rank));
-  const std::vector<Eigen::Vector3d> support = box_support(xyz);
-  o.box = fit_box(xyz, support);
-
   // The lining's normal at the obstacle (vehicle frame: the path's heading turns it on a curve).
   const Eigen::Vector2d n_yz = towards_envelope(*ctx.envelope, {o.lateral_m, o.vertical_m});
   const double heading = ctx.curvature_per_m * (ss / n);
   const Eigen::Vector3d normal = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0, n_yz.x(), n_yz.y());
   const double proud_median = median(seed_proud.empty() ? proud : seed_proud);
   const bool on_lining = !intrusion_only || proud_median >= cfg.lining_like_m;
-  const VolumeEstimate shape = estimate_volume(xyz, support, on_lining ? normal : Eigen::Vector3d::Zero(), o.height_m);
-  o.volume_m3 = shape.volume_m3;
+  VolumeEstimate shape;
+  if (lining_patch(intrusion_only, proud_median, o.actuator, cfg)) {
+    // A patch of the lining itself (a change of cross-section) has no volume of its own: the PCA box,
+    // as the reference system reports it, and that box's volume. The refined fit and the volume
+    // estimate are for objects; at a change of cross-section, 150-300 patches a cycle, they were half
+    // of the features' time.
+    o.box = pca_box(xyz);
+    o.volume_m3 = o.box.volume_m3();
+  } else {
+    const std::vector<Eigen::Vector3d> support = box_support(xyz);
+    o.box = fit_box(xyz, support);
+    shape = estimate_volume(xyz, support, on_lining ? normal : Eigen::Vector3d::Zero(), o.height_m);
+    o.volume_m3 = shape.volume_m3;
+  }
 
   const double along = s_hi - s_lo;
   const double across = o.box.extent_m[1];

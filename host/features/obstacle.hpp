@@ -19,8 +19,8 @@ struct Obstacle {
   Eigen::Vector3d centroid_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d min_m = Eigen::Vector3d::Zero();   // axis-aligned bounds in the vehicle frame
   Eigen::Vector3d max_m = Eigen::Vector3d::Zero();
-  OrientedBox box;                     // PCA oriented bounding box, vehicle frame
-  double volume_m3 = 0;                // shape-aware estimate (features/obb.hpp)
+  OrientedBox box;                     // oriented bounding box (fit_box; a lining patch: pca_box), vehicle frame
+  double volume_m3 = 0;                // shape-aware estimate (features/obb.hpp); a lining patch (cross-section change): its PCA box's
   double height_m = 0;                 // how far it stands out of the lining (0 when it is the lining)
   double clearance_m = 0;              // signed, to the plain envelope at the working position (negative = intrusion)
   double clearance_now_m = 0;          // signed, to the plain envelope at the arm's current pose

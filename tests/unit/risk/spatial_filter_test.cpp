@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tg/obstacle.hpp>
+
 #include "host/pipeline/detect.hpp"
 #include "tests/unit/risk/synthetic_tunnel.hpp"
 
@@ -105,6 +107,9 @@ TEST(SpatialFilter, LiningReachingIntoTheInflatedEnvelopeIsAnIntrusion) {
   EXPECT_EQ(o.actuator, 2);
   EXPECT_NEAR(o.clearance_m, 0.02, 0.015);
   EXPECT_GT(d.filter.intrusion_points, 100);
+  // The lining itself: a change of cross-section, with no volume of its own but its box's.
+  EXPECT_EQ(o.obstacle_class, tg::obstacle::CLASS_CROSS_SECTION_CHANGE + 0);
+  EXPECT_DOUBLE_EQ(o.volume_m3, o.box.volume_m3());
 }
 
 TEST(SpatialFilter, LiningJustBeyondTheMarginIsNotAnIntrusionWhereverItsNoiseReaches) {
