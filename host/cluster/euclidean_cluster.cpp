@@ -143,29 +143,20 @@ Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterC
             if (near(a, b)) return local.join(a, b);
         return;
       }
-      if (wb) {
-        // Each point of this cell needs one link into the other's cluster, none once it is in it.
-        for (uint32_t a = a0; a < a1; ++a) {
-          if (local.find(a) == local.find(b0)) continue;
-          for (uint32_t b = b0; b < b1; ++b)
-            if (near(a, b)) {
-              local.join(a, b);
+      // Against a cell whose points are one cluster, each point of the other needs one link into it,
+      // none once it is in it.
+      auto into_whole = [&](uint32_t x0, uint32_t x1, uint32_t y0, uint32_t y1) {
+        for (uint32_t x = x0; x < x1; ++x) {
+          if (local.find(x) == local.find(y0)) continue;
+          for (uint32_t y = y0; y < y1; ++y)
+            if (near(x, y)) {
+              local.join(x, y);
               break;
             }
         }
-        return;
-      }
-      if (wa) {
-        for (uint32_t b = b0; b < b1; ++b) {
-          if (local.find(b) == local.find(a0)) continue;
-          for (uint32_t a = a0; a < a1; ++a)
-            if (near(a, b)) {
-              local.join(a, b);
-              break;
-            }
-        }
-        return;
-      }
+      };
+      if (wb) return into_whole(a0, a1, b0, b1);
+      if (wa) return into_whole(b0, b1, a0, a1);
       for (uint32_t a = a0; a < a1; ++a)
         for (uint32_t b = b0; b < b1; ++b)
           if (near(a, b)) local.join(a, b);
