@@ -49,6 +49,25 @@ double pose_clearance(const std::vector<Eigen::Vector2f>& profile, const envelop
   return least;
 }
 
+bool pose_keeps(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env,
+                const std::array<int32_t, 4>& retraction_mm, double margin_m) {
+  if (env.actuators.empty()) return true;
+  const Eigen::Vector2d arm_offset = env.actuators[0].retract_direction * (retraction_mm[0] * 1e-3);
+  for (size_t a = 0; a < env.actuators.size(); ++a) {
+    const auto& act = env.actuators[a];
+    const Eigen::Vector2d offset = a == 0 ? arm_offset : Eigen::Vector2d(arm_offset + act.retract_direction * (retraction_mm[a] * 1e-3));
+    const envelope::Box base = envelope::bounding_box(act.contour_m);
+    const envelope::Box box{base.lo + offset, base.hi + offset};
+    for (const auto& pf : profile) {
+      const Eigen::Vector2d p = pf.cast<double>();
+      // The box's distance bounds the contour's from below (outside the box).
+      if (margin_m > 0 && envelope::box_distance2(box, p) >= margin_m * margin_m) continue;
+      if (envelope::signed_distance(act.contour_m, p - offset) < margin_m) return false;
+    }
+  }
+  return true;
+}
+
 double path_clearance(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env,
                       const std::array<int32_t, 4>& from_mm, const std::array<int32_t, 4>& to_mm, int step_mm) {
   const int32_t travel = largest_travel_mm(from_mm, to_mm);
@@ -297,7 +316,7 @@ std::optional<Plan> Decision::plan_for_superset(const PlanCache& plans, const st
   std::vector<uint32_t> fresh;
   std::set_difference(key.begin(), key.end(), best->begin(), best->end(), std::back_inserter(fresh));
   for (uint32_t m : fresh) added.insert(added.end(), memory_[m].profile.begin(), memory_[m].profile.end());
-  if (pose_clearance(added, envelope_, best_plan->retraction_mm) < plan_margin) return std::nullopt;
+  if (!pose_keeps(added, envelope_, best_plan->retraction_mm, plan_margin)) return std::nullopt;
   return *best_plan;
 }
 
@@ -384,7 +403,7 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
         }
         planned_against = planned->second.joint;
         Plan plan = planned->second.plan;
-        if (!fresh && plan.feasible && pose_clearance(o.profile_yz_m, envelope_, plan.retraction_mm) < plan_margin) {
+        if (!fresh && plan.feasible && !pose_keeps(o.profile_yz_m, envelope_, plan.retraction_mm, plan_margin)) {
           // Not the case while every planned obstacle is remembered (remember() above); should that
           // ever change, this obstacle is planned on its own rather than given a plan that misses it.
           planned_against = own_joint();
@@ -405,7 +424,7 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
         std::optional<bool> own_heading;  // for a joint of its own (above)
         auto& heading_clears = planned_against == planned->second.joint ? planned->second.heading_clears : own_heading;
         if (plan.feasible && beyond && !heading_clears) {
-          heading_clears = pose_clearance(*planned_against, envelope_, last_command_mm_) >= plan_margin;
+          heading_clears = pose_keeps(*planned_against, envelope_, last_command_mm_, plan_margin);
         }
         if (plan.feasible && beyond && *heading_clears) {
           plan.retraction_mm = last_command_mm_;
@@ -498,7 +517,7 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
       added.push_back(p);
       joint.insert(joint.end(), p->begin(), p->end());
     }
-    if (!joint.empty() && pose_clearance(joint, envelope_, cmd.retraction_mm) < margin) {
+    if (!joint.empty() && !pose_keeps(joint, envelope_, cmd.retraction_mm, margin)) {
       const Plan plan = plan_retraction(joint, envelope_, plan_margin, config_.step_mm, config_.max_retraction_mm);
       if (plan.feasible) {
         cmd.retraction_mm = plan.retraction_mm;

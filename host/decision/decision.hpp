@@ -126,6 +126,11 @@ struct Plan {
 // arm's moves the antennas with it).
 double pose_clearance(const std::vector<Eigen::Vector2f>& profile_yz_m, const envelope::EnvelopeConfig& envelope,
                       const std::array<int32_t, 4>& retraction_mm);
+// pose_clearance(...) >= margin_m, decided point by point: a point whose distance to a contour's
+// bounding box is at least the margin keeps it there, and the first point inside the margin ends it
+// (the checks against the joint profiles of a change of cross-section, up to 30,000 points each).
+bool pose_keeps(const std::vector<Eigen::Vector2f>& profile_yz_m, const envelope::EnvelopeConfig& envelope,
+                const std::array<int32_t, 4>& retraction_mm, double margin_m);
 Plan plan_retraction(const std::vector<Eigen::Vector2f>& profile_yz_m, const envelope::EnvelopeConfig& envelope,
                      double margin_m, int step_mm, int max_mm);
 // The clearing pose that the actuators reach soonest from `from` (all move at once, at one speed: the

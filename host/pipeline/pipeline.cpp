@@ -96,7 +96,8 @@ CycleOutput Pipeline::process(const CycleInput& in) {
       evidence_corridor_.clear();
       const double watch_m = watch_distance_m(config_.envelope, config_.detection);
       const std::span<const densify::DensePoint> leaving(dense_.data() + first, last - first);
-      evidence_envelope_->sweep(leaving, {out.direction, out.curvature_per_m}, watch_m, 0.0, evidence_zone_, &evidence_corridor_);
+      evidence_envelope_->sweep(leaving, {out.direction, out.curvature_per_m}, watch_m, 0.0, evidence_zone_, &evidence_corridor_,
+                                config_.detection.threads);
       evidence_indices_.clear();
       for (const auto* zone : {&evidence_zone_, &evidence_corridor_})
         for (const auto& z : *zone) evidence_indices_.push_back(static_cast<uint32_t>(first + z.index));

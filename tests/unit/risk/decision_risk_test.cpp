@@ -316,6 +316,31 @@ TEST(PlanRetraction, APlanThatAlsoClearsTheAddedPointsIsTheLargerProfilesPlan) {
   EXPECT_GT(replanned, 50);
 }
 
+// pose_keeps, the decision's "does this pose keep the margin?" (boxes first, stops at the first point
+// inside), answers as the full minimum does, for random profiles, poses and margins, both directions.
+TEST(PlanRetraction, PoseKeepsIsTheFullMinimumAgainstTheMargin) {
+  auto down = mast_and_antenna(), swing = mast_and_antenna();
+  swing.actuators[0].retract_direction = Eigen::Vector2d(-0.6, -0.8);
+  swing.actuators[1].retract_direction = Eigen::Vector2d(-0.3, -1.0).normalized();
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> y(-0.8f, 0.8f), z(6.9f, 7.6f), n(1, 40);
+  std::uniform_int_distribution<int32_t> mm(0, 40);
+  const double margins[] = {-0.02, 0.0, 0.03, 0.08};
+  int keeps = 0, fails = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const auto& env = k % 2 ? swing : down;
+    std::vector<Eigen::Vector2f> profile;
+    for (int i = static_cast<int>(n(rng)); i > 0; --i) profile.emplace_back(y(rng), z(rng));
+    const std::array<int32_t, 4> pose{10 * mm(rng), 10 * mm(rng), 0, 0};
+    const double margin = margins[k % 4];
+    const bool full = pose_clearance(profile, env, pose) >= margin;
+    ASSERT_EQ(pose_keeps(profile, env, pose, margin), full) << k;
+    (full ? keeps : fails)++;
+  }
+  EXPECT_GT(keeps, 200);
+  EXPECT_GT(fails, 200);
+}
+
 // Patches of a lining stepping in over the antenna (a change of cross-section, seen as many small
 // obstacles that share what is remembered): however many share a plan, the command is the plan for
 // all of them, and it keeps the margin to every patch.
