@@ -67,8 +67,9 @@ void order_axes(Eigen::Matrix3d& axes, Eigen::Vector3d& extent) {
   extent = e2;
 }
 
-// Below this many points the hull costs more than it saves: qhull's set-up alone is ~100 us, and the
-// 192 box evaluations over 150 points about as much.
+// Below this many points the hull costs more than it saves: measured here, qhull took ~150 us for 100
+// points and ~330 us for 500, the box search's evaluations (36 to 192 of them) about 1.5-2 us each
+// per 100 points.
 constexpr size_t kHullFrom = 150;
 
 // Where qhull writes its complaints about degenerate input (answered by using every point).
@@ -119,7 +120,7 @@ Eigen::Matrix3d refine_axes(std::span<const Eigen::Vector3d> pts, Eigen::Matrix3
 
 std::vector<Eigen::Vector3d> box_support(std::span<const Eigen::Vector3d> pts) {
   std::vector<Eigen::Vector3d> all(pts.begin(), pts.end());
-  if (pts.size() < kHullFrom || qhull_messages() == nullptr) return all;
+  if (pts.size() < kHullFrom || qhull_messages() == nullptr) return all;  // no sink: qhull would print to stderr
   std::vector<coordT> coords;
   coords.reserve(3 * pts.size());
   for (const auto& p : pts) coords.insert(coords.end(), {p.x(), p.y(), p.z()});
