@@ -163,6 +163,14 @@ envelope::EnvelopeConfig mast_and_antenna() {
   return c;
 }
 
+// The same, retracting sideways: the arm's and the antenna's moves are not along one line.
+envelope::EnvelopeConfig swung_mast_and_antenna() {
+  auto env = mast_and_antenna();
+  env.actuators[0].retract_direction = Eigen::Vector2d(-0.6, -0.8);
+  env.actuators[1].retract_direction = Eigen::Vector2d(-0.3, -1.0).normalized();
+  return env;
+}
+
 TEST(PlanRetraction, SomethingAboveTheAntennaIsClearedByTheAntennaAlone) {
   const std::vector<Eigen::Vector2f> bolt{{0.0f, 7.21f}, {0.01f, 7.215f}, {0.0f, 7.25f}};
   const Plan p = plan_retraction(bolt, mast_and_antenna(), 0.03, 10, 1000);
@@ -254,9 +262,7 @@ TEST(PlanRetraction, SkippingByTheShortfallFindsWhatTryingEveryStepFinds) {
     return Plan{};
   };
   // Straight down (a tube through the antenna cannot be cleared), and an arm that swings sideways.
-  auto down = mast_and_antenna(), swing = mast_and_antenna();
-  swing.actuators[0].retract_direction = Eigen::Vector2d(-0.6, -0.8);
-  swing.actuators[1].retract_direction = Eigen::Vector2d(-0.3, -1.0).normalized();
+  const auto down = mast_and_antenna(), swing = swung_mast_and_antenna();
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> y(-0.8f, 0.8f), z(6.6f, 7.6f), n(3, 30);
   int feasible = 0, moved = 0, by_arm = 0;
@@ -288,9 +294,7 @@ TEST(PlanRetraction, SkippingByTheShortfallFindsWhatTryingEveryStepFinds) {
 // plan of the larger profile. Random profiles, and added points that mostly do and sometimes do not
 // keep the margin at that pose.
 TEST(PlanRetraction, APlanThatAlsoClearsTheAddedPointsIsTheLargerProfilesPlan) {
-  auto down = mast_and_antenna(), swing = mast_and_antenna();
-  swing.actuators[0].retract_direction = Eigen::Vector2d(-0.6, -0.8);
-  swing.actuators[1].retract_direction = Eigen::Vector2d(-0.3, -1.0).normalized();
+  const auto down = mast_and_antenna(), swing = swung_mast_and_antenna();
   std::mt19937 rng(9);
   std::uniform_real_distribution<float> y(-0.7f, 0.7f), z(7.15f, 7.5f), n(1, 25);
   int shared = 0, replanned = 0;
@@ -319,9 +323,7 @@ TEST(PlanRetraction, APlanThatAlsoClearsTheAddedPointsIsTheLargerProfilesPlan) {
 // pose_keeps, the decision's "does this pose keep the margin?" (boxes first, stops at the first point
 // inside), answers as the full minimum does, for random profiles, poses and margins, both directions.
 TEST(PlanRetraction, PoseKeepsIsTheFullMinimumAgainstTheMargin) {
-  auto down = mast_and_antenna(), swing = mast_and_antenna();
-  swing.actuators[0].retract_direction = Eigen::Vector2d(-0.6, -0.8);
-  swing.actuators[1].retract_direction = Eigen::Vector2d(-0.3, -1.0).normalized();
+  const auto down = mast_and_antenna(), swing = swung_mast_and_antenna();
   std::mt19937 rng(17);
   std::uniform_real_distribution<float> y(-0.8f, 0.8f), z(6.9f, 7.6f), n(1, 40);
   std::uniform_int_distribution<int32_t> mm(0, 40);
