@@ -68,20 +68,45 @@ bool pose_keeps(const std::vector<Eigen::Vector2f>& profile, const envelope::Env
   return true;
 }
 
-double path_clearance(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env,
-                      const std::array<int32_t, 4>& from_mm, const std::array<int32_t, 4>& to_mm, int step_mm) {
+namespace {
+
+// The poses of the way from one pose to another (the actuators moving at once at one speed, each
+// stopping at its target) every step_mm of travel, both ends included, in order, while visit says go on.
+template <class Visit>
+void for_each_path_pose(const std::array<int32_t, 4>& from_mm, const std::array<int32_t, 4>& to_mm, int step_mm, Visit&& visit) {
   const int32_t travel = largest_travel_mm(from_mm, to_mm);
   const int32_t step = std::max(1, step_mm);
-  double least = pose_clearance(profile, env, from_mm);
+  if (!visit(from_mm)) return;
   for (int32_t d = std::min(step, travel); d > 0; d = d == travel ? 0 : std::min(travel, d + step)) {
     std::array<int32_t, 4> pose = from_mm;
     for (size_t k = 0; k < pose.size(); ++k) {
       const int32_t delta = to_mm[k] - from_mm[k];
       pose[k] = from_mm[k] + (delta >= 0 ? std::min(d, delta) : -std::min(d, -delta));
     }
-    least = std::min(least, pose_clearance(profile, env, pose));
+    if (!visit(pose)) return;
   }
+}
+
+}  // namespace
+
+double path_clearance(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env,
+                      const std::array<int32_t, 4>& from_mm, const std::array<int32_t, 4>& to_mm, int step_mm) {
+  double least = INFINITY;
+  for_each_path_pose(from_mm, to_mm, step_mm, [&](const std::array<int32_t, 4>& pose) {
+    least = std::min(least, pose_clearance(profile, env, pose));
+    return true;
+  });
   return least;
+}
+
+bool path_keeps(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env,
+                const std::array<int32_t, 4>& from_mm, const std::array<int32_t, 4>& to_mm, int step_mm, double margin_m) {
+  bool keeps = true;
+  for_each_path_pose(from_mm, to_mm, step_mm, [&](const std::array<int32_t, 4>& pose) {
+    keeps = pose_keeps(profile, env, pose, margin_m);
+    return keeps;
+  });
+  return keeps;
 }
 
 namespace {
@@ -542,7 +567,7 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
     // Worse than both ends and than the margin: only the moving meets it.
     auto blocked = [&](const std::array<int32_t, 4>& a, const std::array<int32_t, 4>& b) {
       const double ends = std::min({margin, pose_clearance(alongside, envelope_, a), pose_clearance(alongside, envelope_, b)});
-      return path_clearance(alongside, envelope_, a, b, config_.step_mm) < ends - 1e-6;
+      return !path_keeps(alongside, envelope_, a, b, config_.step_mm, ends - 1e-6);
     };
     if (!alongside.empty() && blocked(from, cmd.retraction_mm)) {
       // Retract first, lower later (the next cycles lower what the way then allows).

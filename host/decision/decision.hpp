@@ -147,6 +147,11 @@ int32_t largest_travel_mm(const std::array<int32_t, 4>& a, const std::array<int3
 // tube between where an antenna is and where it goes) is clear at either end.
 double path_clearance(const std::vector<Eigen::Vector2f>& profile_yz_m, const envelope::EnvelopeConfig& envelope,
                       const std::array<int32_t, 4>& from_mm, const std::array<int32_t, 4>& to_mm, int step_mm);
+// path_clearance(...) >= margin_m, pose by pose with pose_keeps (the way check's question; from a
+// fail-safe pose, a metre of travel, it had taken the full minimum over the arm's surroundings at a
+// hundred poses, and the host fell further behind).
+bool path_keeps(const std::vector<Eigen::Vector2f>& profile_yz_m, const envelope::EnvelopeConfig& envelope,
+                const std::array<int32_t, 4>& from_mm, const std::array<int32_t, 4>& to_mm, int step_mm, double margin_m);
 
 class Decision {
  public:

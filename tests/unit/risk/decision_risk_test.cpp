@@ -343,6 +343,28 @@ TEST(PlanRetraction, PoseKeepsIsTheFullMinimumAgainstTheMargin) {
   EXPECT_GT(fails, 200);
 }
 
+// path_keeps, the way check's question, answers as path_clearance's minimum over the way does.
+TEST(PlanRetraction, PathKeepsIsTheWaysMinimumAgainstTheMargin) {
+  const auto down = mast_and_antenna(), swing = swung_mast_and_antenna();
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> y(-0.8f, 0.8f), z(6.9f, 7.6f), n(1, 30);
+  std::uniform_int_distribution<int32_t> mm(0, 60);
+  const double margins[] = {-0.02, 0.0, 0.03};
+  int keeps = 0, fails = 0;
+  for (int k = 0; k < 600; ++k) {
+    const auto& env = k % 2 ? swing : down;
+    std::vector<Eigen::Vector2f> profile;
+    for (int i = static_cast<int>(n(rng)); i > 0; --i) profile.emplace_back(y(rng), z(rng));
+    const std::array<int32_t, 4> from{10 * mm(rng), 10 * mm(rng), 0, 0}, to{10 * mm(rng), 10 * mm(rng), 0, 0};
+    const double margin = margins[k % 3];
+    const bool full = path_clearance(profile, env, from, to, 10) >= margin;
+    ASSERT_EQ(path_keeps(profile, env, from, to, 10, margin), full) << k;
+    (full ? keeps : fails)++;
+  }
+  EXPECT_GT(keeps, 50);
+  EXPECT_GT(fails, 50);
+}
+
 // Patches of a lining stepping in over the antenna (a change of cross-section, seen as many small
 // obstacles that share what is remembered): however many share a plan, the command is the plan for
 // all of them, and it keeps the margin to every patch.
