@@ -320,49 +320,33 @@ TEST(PlanRetraction, APlanThatAlsoClearsTheAddedPointsIsTheLargerProfilesPlan) {
   EXPECT_GT(replanned, 50);
 }
 
-// pose_keeps, the decision's "does this pose keep the margin?" (boxes first, stops at the first point
-// inside), answers as the full minimum does, for random profiles, poses and margins, both directions.
-TEST(PlanRetraction, PoseKeepsIsTheFullMinimumAgainstTheMargin) {
+// pose_keeps and path_keeps, the decision's "does this pose (this way) keep the margin?" (boxes first,
+// stopping at the first point inside), answer as the full minimum does (pose_clearance,
+// path_clearance), for random profiles, poses and margins, both arms.
+TEST(PlanRetraction, PoseKeepsAndPathKeepsAreTheFullMinimumAgainstTheMargin) {
   const auto down = mast_and_antenna(), swing = swung_mast_and_antenna();
   std::mt19937 rng(17);
   std::uniform_real_distribution<float> y(-0.8f, 0.8f), z(6.9f, 7.6f), n(1, 40);
-  std::uniform_int_distribution<int32_t> mm(0, 40);
+  std::uniform_int_distribution<int32_t> mm(0, 60);
   const double margins[] = {-0.02, 0.0, 0.03, 0.08};
-  int keeps = 0, fails = 0;
+  int pose_keeps_n = 0, pose_fails_n = 0, path_keeps_n = 0, path_fails_n = 0;
   for (int k = 0; k < 2000; ++k) {
     const auto& env = k % 2 ? swing : down;
     std::vector<Eigen::Vector2f> profile;
     for (int i = static_cast<int>(n(rng)); i > 0; --i) profile.emplace_back(y(rng), z(rng));
-    const std::array<int32_t, 4> pose{10 * mm(rng), 10 * mm(rng), 0, 0};
-    const double margin = margins[k % 4];
-    const bool full = pose_clearance(profile, env, pose) >= margin;
-    ASSERT_EQ(pose_keeps(profile, env, pose, margin), full) << k;
-    (full ? keeps : fails)++;
-  }
-  EXPECT_GT(keeps, 200);
-  EXPECT_GT(fails, 200);
-}
-
-// path_keeps, the way check's question, answers as path_clearance's minimum over the way does.
-TEST(PlanRetraction, PathKeepsIsTheWaysMinimumAgainstTheMargin) {
-  const auto down = mast_and_antenna(), swing = swung_mast_and_antenna();
-  std::mt19937 rng(23);
-  std::uniform_real_distribution<float> y(-0.8f, 0.8f), z(6.9f, 7.6f), n(1, 30);
-  std::uniform_int_distribution<int32_t> mm(0, 60);
-  const double margins[] = {-0.02, 0.0, 0.03};
-  int keeps = 0, fails = 0;
-  for (int k = 0; k < 600; ++k) {
-    const auto& env = k % 2 ? swing : down;
-    std::vector<Eigen::Vector2f> profile;
-    for (int i = static_cast<int>(n(rng)); i > 0; --i) profile.emplace_back(y(rng), z(rng));
     const std::array<int32_t, 4> from{10 * mm(rng), 10 * mm(rng), 0, 0}, to{10 * mm(rng), 10 * mm(rng), 0, 0};
-    const double margin = margins[k % 3];
-    const bool full = path_clearance(profile, env, from, to, 10) >= margin;
-    ASSERT_EQ(path_keeps(profile, env, from, to, 10, margin), full) << k;
-    (full ? keeps : fails)++;
+    const double margin = margins[k % 4];
+    const bool pose = pose_clearance(profile, env, from) >= margin;
+    ASSERT_EQ(pose_keeps(profile, env, from, margin), pose) << k;
+    (pose ? pose_keeps_n : pose_fails_n)++;
+    const bool path = path_clearance(profile, env, from, to, 10) >= margin;
+    ASSERT_EQ(path_keeps(profile, env, from, to, 10, margin), path) << k;
+    (path ? path_keeps_n : path_fails_n)++;
   }
-  EXPECT_GT(keeps, 50);
-  EXPECT_GT(fails, 50);
+  EXPECT_GT(pose_keeps_n, 200);
+  EXPECT_GT(pose_fails_n, 200);
+  EXPECT_GT(path_keeps_n, 200);
+  EXPECT_GT(path_fails_n, 200);
 }
 
 // Patches of a lining stepping in over the antenna (a change of cross-section, seen as many small
