@@ -53,7 +53,8 @@ struct Clusters {
 // least min_seeds seed points are kept (support points join clusters but cannot make one).
 // scales (optional, one per point, >= 1): a pair joins when nearer than the tolerances times the mean
 // of the two scales (range_scale() of each point's distance ahead).
-// threads: with scales, the bands of scale are linked on that many workers (the same clusters).
+// threads: the bands of scale, and the slabs along the track of a large one, are linked on that
+// many workers (the same clusters).
 Clusters euclidean_clusters(std::span<const Eigen::Vector3f> points, const ClusterConfig& config,
                             std::span<const uint8_t> seeds = {}, std::span<const float> scales = {}, int threads = 1);
 float range_scale(const ClusterConfig& config, double distance_ahead_m);

@@ -49,25 +49,6 @@ double pose_clearance(const std::vector<Eigen::Vector2f>& profile, const envelop
   return least;
 }
 
-bool pose_keeps(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env,
-                const std::array<int32_t, 4>& retraction_mm, double margin_m) {
-  if (env.actuators.empty()) return true;
-  const Eigen::Vector2d arm_offset = env.actuators[0].retract_direction * (retraction_mm[0] * 1e-3);
-  for (size_t a = 0; a < env.actuators.size(); ++a) {
-    const auto& act = env.actuators[a];
-    const Eigen::Vector2d offset = a == 0 ? arm_offset : Eigen::Vector2d(arm_offset + act.retract_direction * (retraction_mm[a] * 1e-3));
-    const envelope::Box base = envelope::bounding_box(act.contour_m);
-    const envelope::Box box{base.lo + offset, base.hi + offset};
-    for (const auto& pf : profile) {
-      const Eigen::Vector2d p = pf.cast<double>();
-      // The box's distance bounds the contour's from below (outside the box).
-      if (margin_m > 0 && envelope::box_distance2(box, p) >= margin_m * margin_m) continue;
-      if (envelope::signed_distance(act.contour_m, p - offset) < margin_m) return false;
-    }
-  }
-  return true;
-}
-
 namespace {
 
 // The poses of the way from one pose to another (the actuators moving at once at one speed, each
@@ -99,15 +80,6 @@ double path_clearance(const std::vector<Eigen::Vector2f>& profile, const envelop
   return least;
 }
 
-bool path_keeps(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env,
-                const std::array<int32_t, 4>& from_mm, const std::array<int32_t, 4>& to_mm, int step_mm, double margin_m) {
-  bool keeps = true;
-  for_each_path_pose(from_mm, to_mm, step_mm, [&](const std::array<int32_t, 4>& pose) {
-    keeps = pose_keeps(profile, env, pose, margin_m);
-    return keeps;
-  });
-  return keeps;
-}
 
 namespace {
 
@@ -143,6 +115,17 @@ class Poser {
       ra += step_mm_ * std::max<int32_t>(1, shortfall_steps);
       if (ra > max_mm_) return -1;
     }
+  }
+  // Every actuator posed by r keeps the margin (the arm's retraction moves the antennas with it):
+  // pose_clearance(profile, env, r) >= margin.
+  bool keeps(const std::array<int32_t, 4>& r) const {
+    if (env_.actuators.empty()) return true;
+    const Eigen::Vector2d base = arm_offset(r[0]);
+    if (shortfall_m(0, base) > 0.0) return false;
+    for (size_t a = 1; a < env_.actuators.size(); ++a) {
+      if (shortfall_m(a, base + env_.actuators[a].retract_direction * (r[a] * 1e-3)) > 0.0) return false;
+    }
+    return true;
   }
   // With the arm at r0: each antenna's smallest clearing retraction, or false.
   bool least_at(int32_t r0, std::array<int32_t, 4>& r) const {
@@ -188,6 +171,22 @@ class Poser {
 };
 
 }  // namespace
+
+bool pose_keeps(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env,
+                const std::array<int32_t, 4>& retraction_mm, double margin_m) {
+  return Poser(profile, env, margin_m, 1, 0).keeps(retraction_mm);  // no search: step and travel unused
+}
+
+bool path_keeps(const std::vector<Eigen::Vector2f>& profile, const envelope::EnvelopeConfig& env,
+                const std::array<int32_t, 4>& from_mm, const std::array<int32_t, 4>& to_mm, int step_mm, double margin_m) {
+  const Poser poser(profile, env, margin_m, 1, 0);
+  bool keeps = true;
+  for_each_path_pose(from_mm, to_mm, step_mm, [&](const std::array<int32_t, 4>& pose) {
+    keeps = poser.keeps(pose);
+    return keeps;
+  });
+  return keeps;
+}
 
 int32_t largest_travel_mm(const std::array<int32_t, 4>& a, const std::array<int32_t, 4>& b) {
   int32_t t = 0;

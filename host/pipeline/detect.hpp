@@ -23,8 +23,9 @@ struct DetectionConfig {
   // path: no head at that end, or its heads blinded or looking elsewhere (safety.min_view_points; the
   // lining alone gives 70,000-150,000 there). 0: not checked.
   int min_view_points = 2000;
-  // Workers for the stages that split into independent items (the features of each cluster): the
-  // host's `threads`. The obstacles are the same for any number.
+  // Workers for the stages that split into independent items (the sweep's parts of the map, the
+  // clustering's bands and slabs, the features of each cluster): the host's `threads`. The obstacles
+  // are the same for any number.
   int threads = 1;
 };
 
