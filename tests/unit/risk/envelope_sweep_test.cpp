@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "common/config.hpp"
 #include "tests/unit/risk/synthetic_tunnel.hpp"
@@ -140,6 +141,53 @@ TEST(EnvelopeSweep, NonFinitePointsAreCountedNotUsed) {
   const auto n = e.sweep(map, {1, 0}, 0.1, 0.1, zone);
   EXPECT_EQ(n.non_finite, 2);
   EXPECT_EQ(zone.size(), 1u);
+}
+
+// The sweep against the per-point definition on a random map: blocks and groups of four that end part
+// way (2503 points), NaN and infinite coordinates in every lane position, a curve, both directions. A
+// point is in the zone exactly when its track position lies ahead of a leading face and its exact
+// distance to the contours is within the watch distance.
+TEST(EnvelopeSweep, RandomMapGivesEveryPointOfTheZoneAndNoOther) {
+  SweptEnvelope e(square_antenna());
+  const double kappa = 1.0 / 5000.0, watch = 0.1;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> s(-24, 24), y(-0.8, 1.4), z(4.3, 7.5);
+  std::vector<densify::DensePoint> map;
+  int bad = 0;
+  for (int i = 0; i < 2503; ++i) {
+    const Eigen::Vector3d v = vehicle_from_track({s(rng), y(rng), z(rng)}, kappa);
+    map.push_back(at(v.x(), v.y(), v.z()));
+    if (i % 97 == 5 || i % 89 == 2) {
+      map.back().xyz_m[i % 3] = i % 2 ? NAN : -INFINITY;
+      ++bad;
+    }
+  }
+  for (int direction : {1, -1, 0}) {
+    std::vector<ZonePoint> zone, zone3;
+    // exact_below_m beyond watch + the grid's error: every watched point gets its exact distance.
+    const auto n = e.sweep(map, {direction, kappa}, watch, watch + 0.02, zone);
+    e.sweep(map, {direction, kappa}, watch, watch + 0.02, zone3, nullptr, 3);
+    EXPECT_EQ(n.non_finite, bad);
+    size_t k = 0, expected = 0;
+    for (size_t i = 0; i < map.size(); ++i) {
+      if (!map[i].xyz_m.allFinite()) continue;
+      const auto c = e.classify(map[i].xyz_m.cast<double>(), kappa);
+      const bool front = direction >= 0 && c.s_m >= 0.75 + 3 && c.s_m <= 0.75 + 20;
+      const bool rear = direction <= 0 && c.s_m <= -0.75 - 3 && c.s_m >= -0.75 - 20;
+      if (!(front || rear) || c.clearance_m > watch) continue;
+      ++expected;
+      ASSERT_LT(k, zone.size()) << "point " << i << " missing";
+      EXPECT_EQ(zone[k].index, i) << "direction " << direction;
+      EXPECT_EQ(zone[k].direction, front ? 1 : -1);
+      EXPECT_NEAR(zone[k].clearance_m, c.clearance_m, 1e-6);
+      EXPECT_NEAR(zone[k].ahead_m, front ? c.s_m - 0.75 : -0.75 - c.s_m, 1e-5);
+      while (k < zone.size() && zone[k].index <= i) ++k;
+    }
+    EXPECT_EQ(zone.size(), expected) << "direction " << direction;
+    EXPECT_GT(expected, 100u);
+    ASSERT_EQ(zone3.size(), zone.size());
+    for (size_t i = 0; i < zone.size(); ++i) EXPECT_EQ(zone3[i].index, zone[i].index);
+  }
 }
 
 TEST(EnvelopeSweep, ArmStateOutOfRangeIsNamed) {
