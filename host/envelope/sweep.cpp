@@ -11,8 +11,6 @@ namespace {
 
 // Below this curvature (radius > 10,000 km) the path is a straight line to double precision here.
 constexpr double kStraight = 1e-7;
-constexpr double kGridStep_m = SweptEnvelope::kGridStep_m;
-constexpr double kGridError_m = SweptEnvelope::kGridError_m;
 // The corridors only say "something is in the way": a coarser grid, and a point counts when it may be
 // within the margin of one.
 constexpr double kCorridorStep_m = 0.02;
