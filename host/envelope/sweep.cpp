@@ -36,6 +36,15 @@ std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_of(const std::vec
   return out;
 }
 
+// The counts of a part of the map (all but `points`, which the caller sets).
+void add_counts(SweepCounters& into, const SweepCounters& n) {
+  into.non_finite += n.non_finite;
+  into.ahead += n.ahead;
+  into.watched += n.watched;
+  into.exact += n.exact;
+  into.corridor += n.corridor;
+}
+
 // Convex hull (counter-clockwise), Andrew's monotone chain.
 Polygon convex_hull(std::vector<Eigen::Vector2d> pts) {
   std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
@@ -325,7 +334,10 @@ SweepCounters SweptEnvelope::sweep(std::span<const densify::DensePoint> map, con
   const float frear_hi = reverse ? static_cast<float>(rear_hi + slack_x + kWiden) : -INFINITY;
   constexpr size_t kBlock = 1024;
   // The points [from, to) (whole blocks), appended in map order.
-  auto scan = [&](size_t from, size_t to, SweepCounters& n, std::vector<ZonePoint>& dst, std::vector<ZonePoint>* dst_corridor) {
+  // The counts go into a local first: the parts' counters lie side by side, and counting into them
+  // point by point made the two workers fight over one cache line (a third of a threaded sweep).
+  auto scan = [&](size_t from, size_t to, SweepCounters& part, std::vector<ZonePoint>& dst, std::vector<ZonePoint>* dst_corridor) {
+    SweepCounters n;
     std::array<uint32_t, kBlock> kept;
     std::array<ZonePoint, kBlock> found;
     for (size_t b0 = from; b0 < to; b0 += kBlock) {
@@ -424,6 +436,7 @@ SweepCounters SweptEnvelope::sweep(std::span<const densify::DensePoint> map, con
       }
       dst.insert(dst.end(), found.begin(), found.begin() + static_cast<long>(nf));
     }
+    add_counts(part, n);
   };
   // In parts on `threads` workers, each into its own lists, joined in map order: the same lists.
   const size_t blocks = (map.size() + kBlock - 1) / kBlock;
@@ -440,11 +453,7 @@ SweepCounters SweptEnvelope::sweep(std::span<const densify::DensePoint> map, con
     scan(from, to, part_n[k], k == 0 ? out : part_out[k], !corridor ? nullptr : k == 0 ? corridor_out : &part_corridor[k]);
   });
   for (size_t k = 0; k < parts; ++k) {
-    total.non_finite += part_n[k].non_finite;
-    total.ahead += part_n[k].ahead;
-    total.watched += part_n[k].watched;
-    total.exact += part_n[k].exact;
-    total.corridor += part_n[k].corridor;
+    add_counts(total, part_n[k]);
     out.insert(out.end(), part_out[k].begin(), part_out[k].end());
     if (corridor) corridor_out->insert(corridor_out->end(), part_corridor[k].begin(), part_corridor[k].end());
   }
