@@ -106,7 +106,8 @@ ContourFrame::Coordinates ContourFrame::at(const Eigen::Vector2d& p) const {
   bool inside = false;
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector2d& a = v_[i];
-    const Eigen::Vector2d& b = v_[(i + 1) % n];
+    // (not (i + 1) % n: an integer division per edge was most of the time of a point inside a contour)
+    const Eigen::Vector2d& b = v_[i + 1 == n ? 0 : i + 1];
     const Eigen::Vector2d ab = b - a, ap = p - a;
     const double t = std::clamp(ap.dot(ab) * inv_length2_[i], 0.0, 1.0);
     const double d2 = (ap - t * ab).squaredNorm();

@@ -253,10 +253,13 @@ SweptEnvelope::Exact SweptEnvelope::exact(const Eigen::Vector2d& yz, int hint) c
   // contour by its box, which is what made the exact distances a third of such a cycle.
   Exact best{std::numeric_limits<double>::infinity(), 0, -1};
   auto consider = [&](size_t i) {
-    // The box distance bounds the distance to the contour from below; a lower index wins a tie.
-    const double bound = box_distance(boxes_[i].first, boxes_[i].second, yz);
+    // The box distance bounds the distance to the contour from below; a lower index wins a tie. Inside
+    // a contour (best < 0) every other contour is ruled out by its box (bound >= 0); outside, the
+    // squared distances compare the same way (no square root per contour).
     const bool before = best.contour >= 0 && static_cast<int>(i) < best.contour;
-    if (before ? bound > best.distance_m : bound >= best.distance_m) return;
+    if (best.distance_m < 0) return;
+    const double bound2 = box_distance2({boxes_[i].first, boxes_[i].second}, yz), best2 = best.distance_m * best.distance_m;
+    if (before ? bound2 > best2 : bound2 >= best2) return;
     const auto c = frames_[i].at(yz);
     if (c.signed_distance_m < best.distance_m || (before && c.signed_distance_m == best.distance_m)) {
       best = {c.signed_distance_m, c.u_m, static_cast<int>(i)};
