@@ -254,12 +254,17 @@ SweptEnvelope::Exact SweptEnvelope::exact(const Eigen::Vector2d& yz, int hint) c
   Exact best{std::numeric_limits<double>::infinity(), 0, -1};
   auto consider = [&](size_t i) {
     // The box distance bounds the distance to the contour from below; a lower index wins a tie. Inside
-    // a contour (best < 0) every other contour is ruled out by its box (bound >= 0); outside, the
-    // squared distances compare the same way (no square root per contour).
+    // a contour (best < 0) only a contour whose box holds the point can be deeper (contours may
+    // overlap: an antenna drawn over the arm); outside, the squared distances compare the same way
+    // (no square root per contour). The same rule as ArmEnvelope::clearance.
     const bool before = best.contour >= 0 && static_cast<int>(i) < best.contour;
-    if (best.distance_m < 0) return;
-    const double bound2 = box_distance2({boxes_[i].first, boxes_[i].second}, yz), best2 = best.distance_m * best.distance_m;
-    if (before ? bound2 > best2 : bound2 >= best2) return;
+    const double bound2 = box_distance2({boxes_[i].first, boxes_[i].second}, yz);
+    if (best.distance_m < 0) {
+      if (bound2 > 0) return;
+    } else {
+      const double best2 = best.distance_m * best.distance_m;
+      if (before ? bound2 > best2 : bound2 >= best2) return;
+    }
     const auto c = frames_[i].at(yz);
     if (c.signed_distance_m < best.distance_m || (before && c.signed_distance_m == best.distance_m)) {
       best = {c.signed_distance_m, c.u_m, static_cast<int>(i)};

@@ -190,6 +190,30 @@ TEST(EnvelopeSweep, RandomMapGivesEveryPointOfTheZoneAndNoOther) {
   }
 }
 
+// Contours may overlap (an antenna drawn over the end of the arm): a point inside both is as deep as
+// it is in the one it is deepest in, whichever contour is tried first, as the arm's own clearance says.
+TEST(EnvelopeSweep, APointInsideTwoOverlappingContoursIsAsDeepAsInTheDeeperOne) {
+  EnvelopeConfig c = square_antenna();
+  c.actuators[0].contour_m = {{-0.4, 6.0}, {0.4, 6.0}, {0.4, 7.15}, {-0.4, 7.15}};  // the arm's end inside the antenna
+  SweptEnvelope e(c);
+  const Eigen::Vector2d p(0.0, 7.12);  // 30 mm inside the arm's end, 80 mm inside the antenna
+  const auto working = e.working().clearance(p);
+  EXPECT_NEAR(working.plain_m, -0.08, 1e-9);
+  EXPECT_EQ(working.actuator, 1);
+  for (int hint : {-1, 0, 1}) {
+    const auto x = e.exact(p, hint);
+    EXPECT_NEAR(x.distance_m, -0.08, 1e-9) << "hint " << hint;
+    EXPECT_EQ(x.contour, 1) << "hint " << hint;
+  }
+  // The sweep (grid, then exact near the contours) gives the same.
+  std::vector<densify::DensePoint> map{at(10, p.x(), p.y())};
+  std::vector<ZonePoint> zone;
+  e.sweep(map, {1, 0}, 0.1, 0.1, zone);
+  ASSERT_EQ(zone.size(), 1u);
+  EXPECT_NEAR(zone[0].clearance_m, -0.08, 1e-6);
+  EXPECT_EQ(zone[0].contour, 1);
+}
+
 TEST(EnvelopeSweep, ArmStateOutOfRangeIsNamed) {
   EXPECT_FALSE(retraction_problem({0, 100, 0, 0}, 4, 1000));
   const auto p = retraction_problem({0, 1200, 0, 0}, 4, 1000);
