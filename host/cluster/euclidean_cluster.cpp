@@ -1,6 +1,7 @@
 #include "host/cluster/euclidean_cluster.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -166,16 +167,21 @@ Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterC
                                             {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0},  {1, 0, 1},
                                             {1, 1, -1}, {1, 1, 0},  {1, 1, 1}};
     const int64_t step[3] = {int64_t{1} << 42, int64_t{1} << 21, 1};
-    for (size_t c = 0; c + 1 < cell_start.size(); ++c) {
+    // Each forward neighbour's key is the cell's key plus a positive constant, so it grows with the
+    // cell's: one cursor per direction walks the sorted keys once (a binary search per cell and
+    // direction was a third of the clustering at a change of cross-section, 20,000 cells).
+    const size_t cells = cell_key.size();
+    std::array<size_t, 13> cursor{};
+    for (size_t c = 0; c < cells; ++c) {
       for (uint32_t a = cell_start[c]; a < cell_start[c + 1]; ++a)
         for (uint32_t b = a + 1; b < cell_start[c + 1]; ++b)
           if (near(a, b)) local.join(a, b);
-      for (const auto& d : kForward) {
+      for (size_t k = 0; k < 13; ++k) {
+        const auto& d = kForward[k];
         const uint64_t nk = static_cast<uint64_t>(static_cast<int64_t>(cell_key[c]) + d[0] * step[0] + d[1] * step[1] + d[2] * step[2]);
-        // Neighbours in +x or the same x-row lie after this cell in key order: search from here on.
-        auto it = std::lower_bound(cell_key.begin() + static_cast<long>(c) + 1, cell_key.end(), nk);
-        if (it == cell_key.end() || *it != nk) continue;
-        link_cells(c, static_cast<size_t>(it - cell_key.begin()));
+        size_t& at = cursor[k];
+        while (at < cells && cell_key[at] < nk) ++at;
+        if (at < cells && cell_key[at] == nk) link_cells(c, at);
       }
     }
     joins.clear();
@@ -220,6 +226,7 @@ Clusters euclidean_clusters(std::span<const Eigen::Vector3f> pts, const ClusterC
       if (with_lower.empty()) return;
       const float reach = r * kmax;
       set_reach[jb] = reach;
+      if (j == 0) return;  // no lower band (and the nearest band is the largest: 60,000 points to sort for nothing)
       std::vector<float> band_x;
       for (uint32_t i : with_lower) band_x.push_back(q[i].x());
       std::sort(band_x.begin(), band_x.end());
