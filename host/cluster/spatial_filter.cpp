@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "common/config.hpp"
+#include "common/select.hpp"
 
 namespace tg::cluster {
 namespace {
@@ -166,13 +167,11 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     st.done = true;
     const uint32_t b = start[c], e = start[c + 1], n = e - b;
     if (static_cast<int>(n) < cfg.min_cell_points || n == 0) return st;
-    float* v = values.data() + b;
-    std::nth_element(v, v + n / 2, v + n);
-    st.median_m = v[n / 2];
+    const std::span<float> v(values.data() + b, n);
+    st.median_m = kth_smallest(v, n / 2);
     // The cell's values are not needed again: their deviations replace them.
-    for (float* x = v; x != v + n; ++x) *x = std::abs(*x - st.median_m);
-    std::nth_element(v, v + n / 2, v + n);
-    st.sigma_m = 1.4826f * v[n / 2];
+    for (float& x : v) x = std::abs(x - st.median_m);
+    st.sigma_m = 1.4826f * kth_smallest(v, n / 2);
     st.s_m = static_cast<float>(sum_s[c] / n);
     st.u_m = static_cast<float>(sum_u[c] / n);
     ++r.lining_cells;
@@ -232,11 +231,9 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
       }
     }
     if (meds.empty()) return l;  // unknown
-    std::nth_element(meds.begin(), meds.begin() + static_cast<long>(meds.size() / 2), meds.end());
-    std::nth_element(sigmas.begin(), sigmas.begin() + static_cast<long>(sigmas.size() / 2), sigmas.end());
-    const double sigma = sigmas[sigmas.size() / 2];
+    const double sigma = kth_smallest(std::span<float>(sigmas), sigmas.size() / 2);
     const double s0 = z.s_m;
-    l = {meds[meds.size() / 2], 0, 0, s0, u0};
+    l = {kth_smallest(std::span<float>(meds), meds.size() / 2), 0, 0, s0, u0};
     l.sigma_m = sigma;
     l.known = true;
     double c0, gs, gu;

@@ -11,6 +11,7 @@
 
 #include "common/config.hpp"
 #include "common/parallel.hpp"
+#include "common/select.hpp"
 
 namespace tg::features {
 namespace {
@@ -19,14 +20,10 @@ namespace {
 double low_quantile(std::vector<double>& v, double quantile, int rank) {
   const size_t k = std::min(v.size() - 1, std::max(static_cast<size_t>(std::max(0, rank)),
                                                    static_cast<size_t>(quantile * static_cast<double>(v.size()))));
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-  return v[k];
+  return kth_smallest(std::span<double>(v), k);
 }
 
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
-  return v[v.size() / 2];
-}
+double median(std::vector<double> v) { return kth_smallest(std::span<double>(v), v.size() / 2); }
 
 // Least-squares slope of y along x from the sums of n samples (x, y): 0 when x hardly varies.
 double slope_of(double n, double sum_x, double sum_x2, double sum_y, double sum_xy) {
@@ -36,8 +33,7 @@ double slope_of(double n, double sum_x, double sum_x2, double sum_y, double sum_
 
 double quantile(std::vector<double> v, double q) {
   const size_t k = std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())));
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
-  return v[k];
+  return kth_smallest(std::span<double>(v), k);
 }
 
 // Where a compact object standing on the lining is, in track coordinates relative to its points' mean

@@ -1,5 +1,5 @@
 # Unit tests: the pure cores, one executable per area.
-tg_add_test(tg_unit_common SOURCES common/config_test.cpp common/parallel_test.cpp LIBS tg_common LABELS unit)
+tg_add_test(tg_unit_common SOURCES common/config_test.cpp common/parallel_test.cpp common/select_test.cpp LIBS tg_common LABELS unit)
 tg_add_test(tg_unit_proto SOURCES proto/modbus_map_test.cpp proto/message_size_test.cpp LIBS tg_proto tg_common LABELS unit)
 tg_add_test(tg_unit_firmware
   SOURCES firmware/lidar_chunker_test.cpp firmware/sim_world_test.cpp firmware/head_config_test.cpp
