@@ -1,7 +1,7 @@
 // The k-th smallest of a range, for the medians the pipeline takes of every lining cell and every
 // cluster (tens of thousands of values a cycle). std::nth_element's comparisons branch on values
 // whose order is a coin toss (range noise), and the mispredictions were most of its time: this
-// selection partitions without branches, 1.4-2.9x faster on 7-3000 values. The value returned is the
+// selection partitions without branches, 1.3-2.8x faster on 7-3000 values. The value returned is the
 // same (the k-th order statistic is unique); the range is reordered, as nth_element reorders it.
 #pragma once
 
@@ -15,7 +15,7 @@ namespace tg {
 template <class T>
 T kth_smallest(std::span<T> v, size_t k) {
   size_t lo = 0, hi = v.size();
-  while (hi - lo > 24) {
+  while (hi - lo > 10) {
     // Pivot: median of three. Partition [lo, hi) into < pivot, then == pivot, then > pivot.
     const T a = v[lo], b = v[lo + (hi - lo) / 2], c = v[hi - 1];
     const T pivot = std::max(std::min(a, b), std::min(std::max(a, b), c));
