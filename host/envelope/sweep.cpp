@@ -248,27 +248,33 @@ SweptEnvelope::~SweptEnvelope() = default;
 SweptEnvelope::SweptEnvelope(SweptEnvelope&&) noexcept = default;
 
 SweptEnvelope::Exact SweptEnvelope::exact(const Eigen::Vector2d& yz, int hint) const {
-  // The nearest contour, the lowest index among equals. The hint first: a point inside a contour
-  // (a lining stepping into the envelope: tens of thousands of points) then rules out every other
-  // contour by its box, which is what made the exact distances a third of such a cycle.
+  // The contour a point belongs to: the deepest actuator that holds it (contours may overlap: an
+  // antenna drawn over the arm's end, a monitor strip over an antenna's corner, and a point inside an
+  // actuator must count against it, never against a strip that is never acted on); otherwise the
+  // nearest contour, the lowest index among equals. A total order, so the hint changes only the
+  // speed: tried first, a point inside a contour (a lining stepping into the envelope: tens of
+  // thousands of points) then rules out every other contour whose box does not hold it.
   Exact best{std::numeric_limits<double>::infinity(), 0, -1};
+  const int actuators = static_cast<int>(config_.actuators.size());
+  auto holds = [&](int contour, double distance_m) { return contour < actuators && distance_m < 0; };
   auto consider = [&](size_t i) {
-    // The box distance bounds the distance to the contour from below; a lower index wins a tie. Inside
-    // a contour (best < 0) only a contour whose box holds the point can be deeper (contours may
-    // overlap: an antenna drawn over the arm); outside, the squared distances compare the same way
-    // (no square root per contour). The same rule as ArmEnvelope::clearance.
-    const bool before = best.contour >= 0 && static_cast<int>(i) < best.contour;
+    const int ci = static_cast<int>(i);
+    const bool before = best.contour >= 0 && ci < best.contour;
+    // The box distance bounds the contour's distance from below (squared: no square root per contour).
     const double bound2 = box_distance2({boxes_[i].first, boxes_[i].second}, yz);
-    if (best.distance_m < 0) {
-      if (bound2 > 0) return;
-    } else {
+    if (best.contour >= 0 && best.distance_m < 0) {
+      if (bound2 > 0) return;                                          // outside its box: outside it
+      if (ci >= actuators && holds(best.contour, best.distance_m)) return;  // a strip never displaces an actuator
+    } else if (best.contour >= 0 && bound2 > 0) {
       const double best2 = best.distance_m * best.distance_m;
       if (before ? bound2 > best2 : bound2 >= best2) return;
     }
     const auto c = frames_[i].at(yz);
-    if (c.signed_distance_m < best.distance_m || (before && c.signed_distance_m == best.distance_m)) {
-      best = {c.signed_distance_m, c.u_m, static_cast<int>(i)};
-    }
+    const bool in_c = holds(ci, c.signed_distance_m), in_best = best.contour >= 0 && holds(best.contour, best.distance_m);
+    const bool better = best.contour < 0 || (in_c != in_best ? in_c
+                                                             : c.signed_distance_m < best.distance_m ||
+                                                                   (before && c.signed_distance_m == best.distance_m));
+    if (better) best = {c.signed_distance_m, c.u_m, ci};
   };
   const bool hinted = hint >= 0 && hint < static_cast<int>(frames_.size());
   if (hinted) consider(static_cast<size_t>(hint));

@@ -214,6 +214,24 @@ TEST(EnvelopeSweep, APointInsideTwoOverlappingContoursIsAsDeepAsInTheDeeperOne) 
   EXPECT_EQ(zone[0].contour, 1);
 }
 
+// A monitor strip (the lining between antennas, never acted on) drawn over an antenna's corner: a
+// point inside both counts against the antenna, however much deeper it lies in the strip.
+TEST(EnvelopeSweep, APointInsideAnAntennaAndAMonitorStripCountsAgainstTheAntenna) {
+  EnvelopeConfig c = square_antenna();
+  c.monitor.push_back({"strip", {{0.3, 6.9}, {1.5, 6.9}, {1.5, 7.5}, {0.3, 7.5}}});
+  SweptEnvelope e(c);
+  const Eigen::Vector2d p(0.45, 7.1);  // 50 mm inside the antenna's end, 150 mm inside the strip
+  for (int hint : {-1, 0, 1, 2}) {
+    const auto x = e.exact(p, hint);
+    EXPECT_NEAR(x.distance_m, -0.05, 1e-9) << "hint " << hint;
+    EXPECT_EQ(x.contour, 1) << "hint " << hint;
+  }
+  // Outside every actuator, inside the strip: the strip.
+  const auto in_strip = e.exact({1.0, 7.2}, 1);
+  EXPECT_EQ(in_strip.contour, 2);
+  EXPECT_LT(in_strip.distance_m, 0);
+}
+
 TEST(EnvelopeSweep, ArmStateOutOfRangeIsNamed) {
   EXPECT_FALSE(retraction_problem({0, 100, 0, 0}, 4, 1000));
   const auto p = retraction_problem({0, 1200, 0, 0}, 4, 1000);
