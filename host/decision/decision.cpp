@@ -149,7 +149,8 @@ class Poser {
     const size_t n = profile_.size();
     size_t& first = first_[a];
     for (size_t k = 0; k < n; ++k) {
-      const size_t i = (first + k) % n;
+      // (not (first + k) % n: a division per profile point, up to 30,000 of them per pose tried)
+      const size_t i = first + k < n ? first + k : first + k - n;
       const Eigen::Vector2d p = profile_[i].cast<double>();
       // The box's distance bounds the contour's from below (outside the box).
       if (margin_m_ > 0 && envelope::box_distance2(box, p) >= margin_m_ * margin_m_) continue;
