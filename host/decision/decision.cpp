@@ -80,7 +80,6 @@ double path_clearance(const std::vector<Eigen::Vector2f>& profile, const envelop
   return least;
 }
 
-
 namespace {
 
 // A profile and an arm: each antenna's smallest clearing retraction with the arm at r0 (and, asked

@@ -262,15 +262,16 @@ SweptEnvelope::Exact SweptEnvelope::exact(const Eigen::Vector2d& yz, int hint) c
     const bool before = best.contour >= 0 && ci < best.contour;
     // The box distance bounds the contour's distance from below (squared: no square root per contour).
     const double bound2 = box_distance2({boxes_[i].first, boxes_[i].second}, yz);
+    const bool in_best = best.contour >= 0 && holds(best.contour, best.distance_m);
     if (best.contour >= 0 && best.distance_m < 0) {
-      if (bound2 > 0) return;                                          // outside its box: outside it
-      if (ci >= actuators && holds(best.contour, best.distance_m)) return;  // a strip never displaces an actuator
+      if (bound2 > 0) return;                  // outside its box: outside it
+      if (ci >= actuators && in_best) return;  // a strip never displaces an actuator
     } else if (best.contour >= 0 && bound2 > 0) {
       const double best2 = best.distance_m * best.distance_m;
       if (before ? bound2 > best2 : bound2 >= best2) return;
     }
     const auto c = frames_[i].at(yz);
-    const bool in_c = holds(ci, c.signed_distance_m), in_best = best.contour >= 0 && holds(best.contour, best.distance_m);
+    const bool in_c = holds(ci, c.signed_distance_m);
     const bool better = best.contour < 0 || (in_c != in_best ? in_c
                                                              : c.signed_distance_m < best.distance_m ||
                                                                    (before && c.signed_distance_m == best.distance_m));
