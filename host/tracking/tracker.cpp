@@ -18,6 +18,10 @@ TrackerConfig parse_tracker_config(config::Node& n) {
   c.gate_m = n.number("gate_m", {0, 5, "m"}, c.gate_m);
   c.window_s = n.number("window_s", {0.1, 60, "s"}, c.window_s);
   c.max_coast_s = n.number("max_coast_s", {0, 60, "s"}, c.max_coast_s);
+  c.clearance_hold_s = n.number("clearance_hold_s", {0, 10, "s"}, c.clearance_hold_s);
+  if (c.clearance_hold_s > c.window_s) {
+    throw config::Error(n.key_path("clearance_hold_s"), std::to_string(c.clearance_hold_s), "at most window_s (" + std::to_string(c.window_s) + " s)");
+  }
   n.finish();
   return c;
 }
@@ -27,6 +31,7 @@ Tracker::Tracker(TrackerConfig config) : config_(config) {}
 void Tracker::update(std::vector<features::Obstacle>& obstacles, int64_t time_ns) {
   const int64_t window_ns = static_cast<int64_t>(config_.window_s * 1e9);
   const int64_t coast_ns = static_cast<int64_t>(config_.max_coast_s * 1e9);
+  const int64_t hold_ns = static_cast<int64_t>(config_.clearance_hold_s * 1e9);
   std::erase_if(tracks_, [&](const Track& t) { return time_ns - t.last_ns > coast_ns || time_ns < t.last_ns - coast_ns; });
 
   // Track-fixed boxes of the detections.
@@ -88,15 +93,17 @@ void Tracker::update(std::vector<features::Obstacle>& obstacles, int64_t time_ns
     t.last_ns = time_ns;
     t.history.push_back({time_ns, o.clearance_m});
     while (!t.history.empty() && t.history.front().time_ns < time_ns - window_ns) t.history.pop_front();
-    double sum = 0, sum2 = 0;
+    double sum = 0, sum2 = 0, held = o.clearance_m;
     for (const auto& s : t.history) {
       sum += s.clearance_m;
       sum2 += s.clearance_m * s.clearance_m;
+      if (s.time_ns >= time_ns - hold_ns) held = std::min(held, s.clearance_m);
     }
     const double k = static_cast<double>(t.history.size());
     o.track_id = t.id;
     o.clearance_mean_m = sum / k;
     o.clearance_std_m = k > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / k) / (k - 1))) : 0.0;
+    o.clearance_m = held;
   }
 }
 

@@ -42,6 +42,19 @@ TEST(HostConfig, NegativeMarginIsRejected) {
   }
 }
 
+TEST(HostConfig, ClearanceHoldLongerThanTheTrackWindowIsRejected) {
+  auto ok = config::Node::parse(std::string(kMinimal) + "tracking: {clearance_hold_s: 0}\n");
+  EXPECT_DOUBLE_EQ(parse_host_config(ok).pipeline.tracking.clearance_hold_s, 0.0);
+  auto n = config::Node::parse(std::string(kMinimal) + "tracking: {window_s: 1, clearance_hold_s: 2}\n");
+  try {
+    parse_host_config(n);
+    FAIL();
+  } catch (const config::Error& e) {
+    EXPECT_EQ(e.key(), "tracking.clearance_hold_s");
+    EXPECT_NE(e.expected().find("window_s"), std::string::npos) << e.what();
+  }
+}
+
 TEST(HostConfig, SelfIntersectingContourIsRejected) {
   auto n = config::Node::parse(
       "heads: [{id: F1, end: A}]\nenvelope:\n  actuators:\n"

@@ -57,6 +57,42 @@ TEST(Tracker, ClearanceMeanAndStdOverTheLastThreeSeconds) {
   EXPECT_NEAR(last.clearance_mean_m, 0.0403, 1e-4);
 }
 
+// The deepest part of a thin or round object is sampled in one cycle and missed in the next: the
+// reported clearance is the least of the last clearance_hold_s (0.5 s), the statistics are the cycles'.
+TEST(Tracker, ClearanceIsTheLeastOfTheHoldAndTheStatisticsAreTheCyclesOwn) {
+  Tracker t;
+  std::vector<double> reported;
+  features::Obstacle last;
+  auto clearance = [](int k) { return k == 3 ? -0.040 : -0.010; };  // the deep tip seen in cycle 3 only
+  for (int k = 0; k < 12; ++k) {
+    std::vector<features::Obstacle> obs{seen(110, 0, clearance(k))};
+    t.update(obs, k * 100'000'000LL);
+    reported.push_back(obs[0].clearance_m);
+    last = obs[0];
+  }
+  for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(reported[k], -0.010) << k;
+  for (int k = 3; k <= 8; ++k) EXPECT_DOUBLE_EQ(reported[k], -0.040) << k;  // 0.5 s after cycle 3 included
+  for (int k = 9; k < 12; ++k) EXPECT_DOUBLE_EQ(reported[k], -0.010) << k;
+  EXPECT_NEAR(last.clearance_mean_m, (11 * -0.010 - 0.040) / 12, 1e-12);
+
+  // With no hold the cycle's own clearance is reported; another obstacle's track does not lower it.
+  Tracker plain(TrackerConfig{0.15, 3.0, 1.0, 0.0});
+  for (int k = 0; k < 5; ++k) {
+    std::vector<features::Obstacle> obs{seen(110, 0, clearance(k)), seen(110, 0.5, -0.080)};
+    plain.update(obs, k * 100'000'000LL);
+    EXPECT_DOUBLE_EQ(obs[0].clearance_m, clearance(k)) << k;
+    EXPECT_DOUBLE_EQ(obs[1].clearance_m, -0.080) << k;
+  }
+  // The held clearance of one track is not another's either.
+  Tracker held;
+  for (int k = 0; k < 5; ++k) {
+    std::vector<features::Obstacle> obs{seen(110, 0, -0.010), seen(110, 0.5, k == 0 ? -0.080 : 0.020)};
+    held.update(obs, k * 100'000'000LL);
+    EXPECT_DOUBLE_EQ(obs[0].clearance_m, -0.010) << k;
+    EXPECT_DOUBLE_EQ(obs[1].clearance_m, -0.080) << k;
+  }
+}
+
 TEST(Tracker, TrackEndsWhenUnseenAndANewIdFollows) {
   Tracker t;
   std::vector<features::Obstacle> obs{seen(110, 0, 0.05)};
