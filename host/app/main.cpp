@@ -46,7 +46,7 @@ struct Summary {
   int64_t unknown_head_chunks = 0;
   int64_t odometry_rejected = 0;
   int64_t failsafe_episodes = 0;
-  std::map<std::string, int64_t> failsafe_reasons;  // first text of each episode
+  std::map<std::string, int64_t> failsafe_reasons;  // each cause (safety::failsafe_causes), counted when it began
   std::map<std::string, int64_t> ego_status;        // cycles per ego-motion status
   int32_t max_retraction_mm[4] = {0, 0, 0, 0};
   int64_t bad_input_cycles = 0;                     // arm state out of range, dense map with NaNs
@@ -119,6 +119,7 @@ int run_host(int argc, char** argv) {
   int64_t cycle = 0;
   safety::Verdict verdict = monitor.evaluate(clock::monotonic_ns());
   bool was_failsafe = false;
+  std::vector<std::string> failsafe_causes_now;  // safety::failsafe_causes of the fail-safe in force
   pipeline::CycleOutput last_cycle;
   std::array<int32_t, 4> last_logged_retraction{};
   int64_t next_arm_publish = 0, next_status = 0;
@@ -230,10 +231,21 @@ int run_host(int argc, char** argv) {
     }
 
     // The fail-safe does not wait for a frame: a silent head produces none.
+    // Each cause is counted and logged when it begins, also within an episode: a run that started in
+    // the fail-safe ("waiting for head F1") and stayed in it for another cause ("no view ahead of end
+    // B") must say so, not only what opened the episode.
+    auto causes = verdict.failsafe() ? safety::failsafe_causes(verdict.text) : std::vector<std::string>{};
+    bool new_cause = false;
+    for (const auto& c : causes) {
+      if (std::find(failsafe_causes_now.begin(), failsafe_causes_now.end(), c) != failsafe_causes_now.end()) continue;
+      ++summary.failsafe_reasons[c];
+      new_cause = true;
+    }
+    if (new_cause && was_failsafe) spdlog::warn("FAIL-SAFE continues: {}", verdict.text);
+    failsafe_causes_now = std::move(causes);
     if (verdict.failsafe() != was_failsafe) {
       if (verdict.failsafe()) {
         ++summary.failsafe_episodes;
-        ++summary.failsafe_reasons[verdict.text.substr(0, verdict.text.find(" for "))];
         spdlog::warn("FAIL-SAFE: {}", verdict.text);
       } else {
         spdlog::info("fail-safe cleared");

@@ -1,5 +1,8 @@
 #include "host/safety/failsafe_monitor.hpp"
 
+#include <algorithm>
+#include <cctype>
+
 #include "common/clock.hpp"
 #include "common/config.hpp"
 #include "proto/modbus_map.hpp"
@@ -29,6 +32,23 @@ void FailsafeMonitor::heard_arm(int64_t read_ns, int64_t hb_ns) {
 void FailsafeMonitor::bad_input(const std::string& what, int64_t now) {
   bad_input_ns_ = now;
   bad_input_what_ = what;
+}
+
+std::vector<std::string> failsafe_causes(const std::string& text) {
+  std::vector<std::string> out;
+  for (size_t from = 0; from < text.size();) {
+    size_t end = text.find("; ", from);
+    if (end == std::string::npos) end = text.size();
+    const std::string part = text.substr(0, end);
+    size_t cut = std::min(part.find(" (", from), part.find(": ", from));
+    // A duration ("silent for 412 ms"), not a "waiting for head R1".
+    for (size_t f = part.find(" for ", from); f < cut; f = part.find(" for ", f + 1)) {
+      if (f + 5 < part.size() && std::isdigit(static_cast<unsigned char>(part[f + 5]))) cut = f;
+    }
+    out.push_back(text.substr(from, std::min(cut, end) - from));
+    from = end + 2;
+  }
+  return out;
 }
 
 Verdict FailsafeMonitor::evaluate(int64_t now) const {

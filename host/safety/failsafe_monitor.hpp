@@ -31,6 +31,13 @@ struct Verdict {
   bool failsafe() const { return reasons != 0; }
 };
 
+// A verdict's causes without their figures, to count and log a cause once when it begins rather
+// than each time its duration ticks: its "; "-separated parts, each cut before its first " (", ": "
+// or " for " and a number ("waiting for head R1 (120 ms since start); head F1 silent for 412 ms; no
+// view ahead of end B: 0 dense-map points ..." gives "waiting for head R1", "head F1 silent", "no
+// view ahead of end B").
+std::vector<std::string> failsafe_causes(const std::string& verdict_text);
+
 class FailsafeMonitor {
  public:
   FailsafeMonitor(SafetyConfig config, std::vector<std::string> heads, int64_t start_ns);

@@ -148,6 +148,29 @@ TEST(Scenario, CleanTunnel) {
   EXPECT_EQ(r.score["false_alarms"].get<int>(), 0) << "a warning in a tunnel with nothing in it";
 }
 
+// Reversing with only end A's heads running: no view ahead of the leading end B. Every write while it
+// moves blind is the fail-safe, for that reason, and the bracket it meets passes the retracted arm.
+TEST(Scenario, ReversingWithNoHeadAtTheLeadingEndFailsSafe) {
+  const double d = 20.0;
+  const auto r = run("reverse_blind", d, 15028);
+  REQUIRE_RUN(r, d);
+  const auto& m = r.host_summary["modbus"];
+  const double writes = m["writes"].get<double>(), failsafe = m["failsafe_writes"].get<double>();
+  EXPECT_GT(writes, 10 * (d - 2)) << "the arm controller was not commanded (20 Hz)";
+  EXPECT_GE(failsafe, 0.95 * writes) << "writes other than the fail-safe while nothing is seen ahead";
+  bool no_view = false;
+  for (const auto& [reason, episodes] : r.host_summary["failsafe_reasons"].items()) {
+    no_view = no_view || reason.find("no view ahead of end B") != std::string::npos;
+  }
+  EXPECT_TRUE(no_view) << r.host_summary["failsafe_reasons"].dump();
+  EXPECT_EQ(pass(r, "no collision"), "yes");
+  EXPECT_EQ(pass(r, "safety margin"), "yes");
+  // Fully retracted, antenna 2 is hundreds of millimetres clear of the bracket (40 mm inside it at
+  // the working position).
+  EXPECT_GE(number(obstacle(r, 1), "min_clearance_arm_m"), 0.2);
+  EXPECT_EQ(r.score["false_alarms"].get<int>(), 0);
+}
+
 TEST(Scenario, MixedShort) {
   const double d = 40.0;
   const auto r = run("mixed_short", d, 15027);
