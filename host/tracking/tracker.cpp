@@ -1,5 +1,7 @@
 #include "host/tracking/tracker.hpp"
 
+#include <tg/obstacle.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -103,7 +105,9 @@ void Tracker::update(std::vector<features::Obstacle>& obstacles, int64_t time_ns
     o.track_id = t.id;
     o.clearance_mean_m = sum / k;
     o.clearance_std_m = k > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / k) / (k - 1))) : 0.0;
-    o.clearance_m = held;
+    // Not for a cable or a lining patch: seen side-on along its length, or a surface, its least clearance
+    // is sampled in every cycle and the hold would only keep its noise's near tail.
+    if (o.obstacle_class != tg::obstacle::CLASS_CABLE && o.obstacle_class != tg::obstacle::CLASS_CROSS_SECTION_CHANGE) o.clearance_m = held;
   }
 }
 

@@ -3,7 +3,8 @@
 // The clearance it reports is the least its track showed over the last clearance_hold_s: the
 // deepest part of a round or thin object is its silhouette seen edge-on from along the track
 // (a frame's tube, a bolt's tip), sampled in one cycle and missed in the next, so one cycle's
-// clearance is biased to the unsafe side. The mean and standard deviation are of the cycles' own.
+// clearance is biased to the unsafe side. Not for cables and changes of cross-section (a long side or
+// a surface, sampled in every cycle). The mean and standard deviation are of the cycles' own.
 // Obstacles are associated in track-fixed coordinates (chainage, lateral, vertical), which do not
 // move as the train does: a detection joins the track whose box, grown by the gate, it overlaps,
 // nearest centroid first. A track not seen for max_coast_s, or passed by the arm, ends.
@@ -26,7 +27,7 @@ struct TrackerConfig {
   double gate_m = 0.15;        // boxes nearer than this are the same obstacle
   double window_s = 3.0;       // clearance statistics over this much of the track's history
   double max_coast_s = 1.0;    // a track unseen this long ends
-  double clearance_hold_s = 0.5;  // clearance_m: the least of the track's over this long (0: this cycle's)
+  double clearance_hold_s = 0.5;  // clearance_m: the least of the track's over this long (0: this cycle's); not cables, lining patches
 };
 
 TrackerConfig parse_tracker_config(config::Node& node);

@@ -2,6 +2,7 @@
 #include "host/tracking/tracker.hpp"
 
 #include <gtest/gtest.h>
+#include <tg/obstacle.hpp>
 
 #include <cmath>
 
@@ -82,6 +83,16 @@ TEST(Tracker, ClearanceIsTheLeastOfTheHoldAndTheStatisticsAreTheCyclesOwn) {
     plain.update(obs, k * 100'000'000LL);
     EXPECT_DOUBLE_EQ(obs[0].clearance_m, clearance(k)) << k;
     EXPECT_DOUBLE_EQ(obs[1].clearance_m, -0.080) << k;
+  }
+  // A cable's and a lining patch's least clearance is sampled in every cycle: not held.
+  for (const int8_t cls : {tg::obstacle::CLASS_CABLE, tg::obstacle::CLASS_CROSS_SECTION_CHANGE}) {
+    Tracker t2;
+    for (int k = 0; k < 6; ++k) {
+      std::vector<features::Obstacle> obs{seen(110, 0, clearance(k))};
+      obs[0].obstacle_class = cls;
+      t2.update(obs, k * 100'000'000LL);
+      EXPECT_DOUBLE_EQ(obs[0].clearance_m, clearance(k)) << int(cls) << " " << k;
+    }
   }
   // The held clearance of one track is not another's either.
   Tracker held;
