@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <string_view>
 
 #include "common/clock.hpp"
 #include "common/config.hpp"
@@ -39,7 +40,7 @@ std::vector<std::string> failsafe_causes(const std::string& text) {
   for (size_t from = 0; from < text.size();) {
     size_t end = text.find("; ", from);
     if (end == std::string::npos) end = text.size();
-    const std::string part = text.substr(0, end);
+    const std::string_view part(text.data(), end);  // searched from `from`: this part, not beyond it
     size_t cut = std::min(part.find(" (", from), part.find(": ", from));
     // A duration ("silent for 412 ms"), not a "waiting for head R1".
     for (size_t f = part.find(" for ", from); f < cut; f = part.find(" for ", f + 1)) {
