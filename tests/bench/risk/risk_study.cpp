@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <stdexcept>
 
 #include "common/process.hpp"
 #include "firmware/head/head_config.hpp"
@@ -57,7 +58,8 @@ void write_reports(const std::string& path, const eval::SystemRun& run, const ev
       nlohmann::json j{{"t_s", static_cast<double>(l.timestamp_ns - motion.epoch_ns) * 1e-9}, {"track_m", {p.x(), p.y(), p.z()}},
                        {"ahead_m", o.distance_ahead_mm * 1e-3}, {"size_m", {o.size_mm[0] * 1e-3, o.size_mm[1] * 1e-3, o.size_mm[2] * 1e-3}},
                        {"volume_m3", o.volume_cm3 * 1e-6}, {"class", o.obstacle_class}, {"points", o.points},
-                       {"clearance_m", o.clearance_mm * 1e-3}, {"track_id", o.track_id}, {"risk", o.risk_level}};
+                       {"clearance_m", o.clearance_mm * 1e-3}, {"clearance_now_m", o.clearance_now_mm * 1e-3},
+                       {"track_id", o.track_id}, {"risk", o.risk_level}};
       if (best) {
         j["id"] = best->id;
         j["true_class"] = best->obstacle_class;
@@ -67,7 +69,10 @@ void write_reports(const std::string& path, const eval::SystemRun& run, const ev
         j["compact"] = best->compact;
         if (sample < truth.samples.size())
           for (const auto& st : truth.samples[sample].obstacles)
-            if (st.id == best->id && st.in_zone) j["true_clearance_m"] = st.clearance_zone_m;
+            if (st.id == best->id && st.in_zone) {
+              j["true_clearance_m"] = st.clearance_zone_m;
+              j["true_clearance_now_m"] = st.clearance_zone_now_m;
+            }
       }
       out << j.dump() << "\n";
     }
@@ -153,8 +158,11 @@ int run_study(int argc, char** argv) {
     const int64_t start_ns = lidars.front()->frame_start_ns(n);
     const int64_t end_ns = start_ns + 100'000'000;
     if (duration_s > 0 && end_ns > motion.epoch_ns + static_cast<int64_t>(duration_s * 1e9)) break;
+    // The train leaves the tunnel: forward, once the zone would reach beyond its far end; in reverse,
+    // once past its start (a reverse run may start within 25 m of the far end).
     const double s_now = motion.chainage_at(end_ns);
-    if (s_now > length_m - 25 || s_now < -5) break;  // the train leaves the tunnel
+    const bool reversing = (motion.direction_at(end_ns) != 0 ? motion.direction_at(end_ns) : motion.direction) < 0;
+    if ((!reversing && s_now > length_m - 25) || s_now < -5) break;
     // The arm: the controller follows the last command at its rate; the host reads its position.
     arm.step(end_ns);
     const auto rep = arm.report();
@@ -239,6 +247,15 @@ int run_study(int argc, char** argv) {
                    static_cast<long>(out.candidate_points), out.obstacles.size(), process_ms, out.command.retraction_mm[0],
                    out.command.retraction_mm[1], out.command.retraction_mm[2], out.command.retraction_mm[3], out.problem.c_str());
     }
+  }
+  if (frames == 0) {
+    // A table of n/a would read as a run with nothing to report.
+    char why[256];
+    std::snprintf(why, sizeof why,
+                  "no frame simulated: the train starts at chainage %.1f m of a %.1f m tunnel (a forward run stops 25 m before "
+                  "its end, any run 5 m before its start), or --duration-s is below one frame (0.1 s)",
+                  motion.chainage_at(motion.epoch_ns), length_m);
+    throw std::runtime_error(why);
   }
   truth.ended = true;
   const eval::Score score = eval::score(truth, run);
