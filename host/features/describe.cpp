@@ -479,6 +479,17 @@ void classify_chains(std::vector<Obstacle>& obs, const FeatureConfig& cfg) {
   classify_frames(obs);
 }
 
+void include_corridor_parts(std::vector<Obstacle>& obstacles, const std::vector<Obstacle>& blockers, double reach_m) {
+  for (auto& o : obstacles) {
+    for (const auto& b : blockers) {
+      if (b.direction != o.direction || b.chainage_near_m > o.chainage_far_m + reach_m || b.chainage_far_m < o.chainage_near_m - reach_m) {
+        continue;
+      }
+      o.clearance_now_m = std::min(o.clearance_now_m, b.clearance_now_m);
+    }
+  }
+}
+
 void absorb_blend_shadows(std::vector<Obstacle>& obs, double reach_m) {
   constexpr double kShadowOverlap_m = 0.02;  // a shadow begins where its object ends, give or take
   if (reach_m <= 0 || obs.size() < 2) return;

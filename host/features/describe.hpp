@@ -87,6 +87,16 @@ void classify_chains(std::vector<Obstacle>& obstacles, const FeatureConfig& conf
 // travel; 0: never). In place, order kept.
 void absorb_blend_shadows(std::vector<Obstacle>& obstacles, double shadow_reach_m);
 
+// A retracted arm is nearest what the working zone does not watch. A catenary frame's upper part
+// lies near the working envelope (an obstacle); its lower tubes lie in the retraction corridors (the
+// blockers, clustered from the corridors' points). With antenna 2 retracted 1.75 m for a frame, the
+// "now" clearance reported was that of the part the arm had left (1.1-1.6 m), while a tube lay 0.25 m
+// from it. So an obstacle's clearance_now_m becomes the least of its own and of every blocker of the
+// same direction whose span along the track comes within reach_m of its own: what the arm is nearest
+// at that chainage now. It never rises; the clearance at the working position, and everything the
+// decision uses, stay as they were. blockers' clearance_now_m must be set (detect_obstacles does).
+void include_corridor_parts(std::vector<Obstacle>& obstacles, const std::vector<Obstacle>& blockers, double reach_m);
+
 // A cluster's profile (what the decision plans a retraction against): one point of every
 // kProfileCell_m square of the cross-section that holds any, the first of the square in the order
 // given (nearest the envelope first, for an obstacle), appended to profile. Every point of the

@@ -23,7 +23,7 @@ struct Obstacle {
   double volume_m3 = 0;                // shape-aware estimate (features/obb.hpp); a lining patch (cross-section change): its PCA box's
   double height_m = 0;                 // how far it stands out of the lining (0 when it is the lining)
   double clearance_m = 0;              // signed, to the plain envelope at the working position (negative = intrusion); tracked: the least of its track over tracking.clearance_hold_s
-  double clearance_now_m = 0;          // signed, to the plain envelope at the arm's current pose
+  double clearance_now_m = 0;          // signed, to the plain envelope at the arm's current pose; with what lies in the retraction corridors at its chainage (include_corridor_parts)
   double clearance_mean_m = 0;         // each cycle's own clearance_m (before the hold) over the last 3 s of its track
   double clearance_std_m = 0;          // its standard deviation over the same time
   double distance_ahead_m = 0;         // from the arm's leading face to the nearest point, along the path

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace tg::pipeline {
 
@@ -78,12 +79,20 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
       ws.section.emplace_back(z.y_m, z.z_m);
     }
     features::cover_section(ws.section, b.profile_yz_m);
+    // Every point, not the profile: the profile stands within a cell's diagonal (28 mm) of them.
+    b.clearance_now_m = std::numeric_limits<double>::infinity();
+    for (const auto& q : ws.section) b.clearance_now_m = std::min(b.clearance_now_m, env.clearance_now_m(q.x(), q.y()));
     b.direction = static_cast<int8_t>(dir >= 0 ? 1 : -1);
     b.chainage_near_m = chainage_m + s_lo;
     b.chainage_far_m = chainage_m + s_hi;
     b.distance_ahead_m = ahead;
     d.blockers.push_back(std::move(b));
   }
+  // An obstacle's parts in the corridors, at the arm's pose (features::include_corridor_parts): within
+  // the tracker's gate along the track, since one object's parts seen from different distances span
+  // slightly different chainages (a frame is 0.25 m wide along the track).
+  constexpr double kCorridorPartReach_m = 0.15;
+  features::include_corridor_parts(d.obstacles, d.blockers, kCorridorPartReach_m);
   return d;
 }
 

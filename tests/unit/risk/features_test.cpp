@@ -319,6 +319,80 @@ TEST(Shadow, BlendedReturnsBeyondABoltJoinItAndEverythingElseStaysAsItWas) {
 }
 
 
+// A retracted arm's nearest obstacle part lies in its retraction corridor: an obstacle's "now"
+// clearance takes what the corridors hold at its chainage (within the reach), never rises, and the
+// clearance at the working position stays its own.
+TEST(Corridor, AnObstaclesNowClearanceTakesTheCorridorsPartsAtItsChainage) {
+  std::vector<Obstacle> obs{fragment(120.00, 0.25, 0.0, 7.85, 0.10, 0.14), fragment(130.00, 0.05, 0.4, 7.80, 0.02, 0.10),
+                            fragment(140.00, 0.05, 0.4, 7.80, 0.02, 0.10)};
+  for (auto& o : obs) o.clearance_m = -0.02, o.clearance_now_m = 0.40, o.direction = 1;
+  Obstacle tube = fragment(120.30, 0.10, -0.3, 7.10, 0.05, 0.0), far = fragment(130.30, 0.10, -0.3, 7.10, 0.05, 0.0),
+           reverse = fragment(140.00, 0.05, -0.3, 7.10, 0.05, 0.0), beyond = tube;
+  tube.clearance_now_m = 0.25;      // 0.05 m beyond the frame's far end: within the 0.15 m reach
+  far.clearance_now_m = 0.10;       // 0.25 m beyond the bolt's: not its part
+  reverse.clearance_now_m = 0.05;   // at the third one's chainage, but ahead of the other end
+  beyond.clearance_now_m = 0.90;    // farther than the frame's own: changes nothing
+  tube.direction = far.direction = beyond.direction = 1;
+  reverse.direction = -1;
+  include_corridor_parts(obs, {tube, far, reverse, beyond}, 0.15);
+  EXPECT_DOUBLE_EQ(obs[0].clearance_now_m, 0.25);
+  EXPECT_DOUBLE_EQ(obs[1].clearance_now_m, 0.40);
+  EXPECT_DOUBLE_EQ(obs[2].clearance_now_m, 0.40);
+  for (const auto& o : obs) EXPECT_DOUBLE_EQ(o.clearance_m, -0.02);
+}
+
+// Through the detection: a bracket intruding into antenna 2's envelope 10 m ahead and, at its chainage,
+// a block in antenna 2's retraction corridor (0.8 m along it from the antenna's outer face). With
+// antenna 2 retracted 500 mm, the bracket's "now" clearance is the block's (each point's exact
+// distance to the posed envelope), not the bracket's own, which the retraction took 0.5 m away; a
+// block 2 m further along the track leaves it its own.
+TEST(Corridor, ARetractedArmsNowClearanceIsThatOfTheCorridorsPartBesideTheObstacle) {
+  const double lining_z = 7.891;
+  const Eigen::Vector2d face(-0.039, 7.799), retract(-0.3906, -0.9205);
+  const Eigen::Vector2d block = face + 0.8 * retract;
+  auto scene_with_block_at = [&](double x0) {
+    risk_test::SceneConfig scene;
+    scene.boxes.push_back({{10.75, -0.05, lining_z - 0.14}, {10.85, 0.10, lining_z + 0.02}});
+    scene.boxes.push_back({{x0, block.x() - 0.03, block.y() - 0.03}, {x0 + 0.06, block.x() + 0.03, block.y() + 0.03}});
+    return risk_test::make_dense_map(scene);
+  };
+  envelope::EnvelopeConfig cfg = risk_test::demo_envelope();
+  cfg.corridor_travel_m = 1.0;
+  envelope::SweptEnvelope env(cfg);
+  env.set_reported_retraction_mm({0, 0, 500, 0});
+  const pipeline::DetectionConfig dc;
+  auto bracket_of = [](const pipeline::Detection& d) -> const Obstacle* {
+    const Obstacle* best = nullptr;
+    for (const auto& o : d.obstacles)
+      if (o.chainage_near_m < 10.9 && o.chainage_far_m > 10.7 && (!best || o.points > best->points)) best = &o;
+    return best;
+  };
+  for (const double x0 : {10.77, 12.77}) {
+    SCOPED_TRACE(x0);
+    const auto map = scene_with_block_at(x0);
+    pipeline::DetectionWorkspace ws;
+    const auto d = pipeline::detect_obstacles(map, env, {1, 0.0}, 0.0, dc, ws);
+    ASSERT_TRUE(d.problem.empty()) << d.problem;
+    const Obstacle* bracket = bracket_of(d);
+    ASSERT_NE(bracket, nullptr);
+    EXPECT_LT(bracket->clearance_m, 0.0);  // intrudes at the working position, as before
+    // The block's points as the sweep found them in the corridor, at the arm's pose.
+    double block_now = INFINITY, own_now = INFINITY;
+    for (const auto& z : ws.corridor)
+      if (std::abs(z.s_m - (x0 + 0.03)) < 0.2) block_now = std::min(block_now, env.clearance_now_m(z.y_m, z.z_m));
+    for (const auto& z : ws.zone)
+      if (z.s_m > 10.7 && z.s_m < 10.9 && z.y_m > -0.06 && z.y_m < 0.11 && z.z_m > lining_z - 0.16) own_now = std::min(own_now, env.clearance_now_m(z.y_m, z.z_m));
+    ASSERT_TRUE(std::isfinite(block_now));
+    ASSERT_GT(own_now, block_now + 0.05);  // the case is the one meant: the block is the nearer
+    if (x0 < 11) {
+      EXPECT_DOUBLE_EQ(bracket->clearance_now_m, block_now);
+    } else {
+      EXPECT_GT(bracket->clearance_now_m, block_now + 0.05);
+      EXPECT_NEAR(bracket->clearance_now_m, own_now, 0.03);  // its own (a quantile of its points)
+    }
+  }
+}
+
 // The profile a retraction is planned against covers the whole section: a catenary frame's drop tube,
 // arm and brace (3000 points; 48 samples left 10 cm gaps) each within a 2 cm cell's diagonal of a
 // profile point, the nearest point first, and no two profile points in one cell.
