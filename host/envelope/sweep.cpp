@@ -285,7 +285,10 @@ SweptEnvelope::Exact SweptEnvelope::exact(const Eigen::Vector2d& yz, int hint) c
   return best;
 }
 
-void SweptEnvelope::set_reported_retraction_mm(const std::array<int32_t, 4>& r) { reported_.set_retraction_mm(r); }
+void SweptEnvelope::set_reported_retraction_mm(const std::array<int32_t, 4>& r) {
+  reported_.set_retraction_mm(r);
+  reported_retracted_ = std::any_of(r.begin(), r.end(), [](int32_t mm) { return mm != 0; });
+}
 
 double SweptEnvelope::clearance_now_m(double y_m, double z_m) const { return reported_.clearance({y_m, z_m}).plain_m; }
 

@@ -79,6 +79,8 @@ class SweptEnvelope {
 
   // Poses the "now" contours at the arm's reported retraction (checked by retraction_problem first).
   void set_reported_retraction_mm(const std::array<int32_t, 4>& retraction_mm);
+  // Whether any actuator is reported away from the working position (the "now" contours differ).
+  bool reported_retracted() const { return reported_retracted_; }
   // Every dense-map point within watch_m of the working-position envelope (plain contour) inside the
   // zone ahead, appended to out in dense-map order. Points nearer than exact_below_m get the exact
   // signed distance; the others (which only feed the lining model) the grid's.
@@ -137,6 +139,7 @@ class SweptEnvelope {
   EnvelopeConfig config_;
   ArmEnvelope working_;   // retraction 0
   ArmEnvelope reported_;  // at the reported retraction
+  bool reported_retracted_ = false;
   std::vector<ContourFrame> frames_;  // watched contours: working actuators, then monitor contours
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_;  // their bounding boxes
   std::vector<double> perimeter_m_;

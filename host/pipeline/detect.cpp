@@ -79,9 +79,12 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
       ws.section.emplace_back(z.y_m, z.z_m);
     }
     features::cover_section(ws.section, b.profile_yz_m);
-    // Every point, not the profile: the profile stands within a cell's diagonal (28 mm) of them.
+    // At the arm's pose, of every point (the profile stands only within a cell's diagonal, 28 mm, of
+    // them). At the working position the corridors' points lie beyond the watch distance, farther than
+    // any obstacle's own: not computed (a frame part's 3000 points took 0.6 ms of the benchmark's 5).
     b.clearance_now_m = std::numeric_limits<double>::infinity();
-    for (const auto& q : ws.section) b.clearance_now_m = std::min(b.clearance_now_m, env.clearance_now_m(q.x(), q.y()));
+    if (env.reported_retracted())
+      for (const auto& q : ws.section) b.clearance_now_m = std::min(b.clearance_now_m, env.clearance_now_m(q.x(), q.y()));
     b.direction = static_cast<int8_t>(dir >= 0 ? 1 : -1);
     b.chainage_near_m = chainage_m + s_lo;
     b.chainage_far_m = chainage_m + s_hi;

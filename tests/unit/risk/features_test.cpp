@@ -391,6 +391,14 @@ TEST(Corridor, ARetractedArmsNowClearanceIsThatOfTheCorridorsPartBesideTheObstac
       EXPECT_NEAR(bracket->clearance_now_m, own_now, 0.03);  // its own (a quantile of its points)
     }
   }
+  // At the working position the corridors hold nothing nearer than an obstacle's own points.
+  env.set_reported_retraction_mm({0, 0, 0, 0});
+  pipeline::DetectionWorkspace ws;
+  const auto d = pipeline::detect_obstacles(scene_with_block_at(10.77), env, {1, 0.0}, 0.0, dc, ws);
+  const Obstacle* bracket = bracket_of(d);
+  ASSERT_NE(bracket, nullptr);
+  EXPECT_LT(bracket->clearance_now_m, 0.0);
+  EXPECT_NEAR(bracket->clearance_now_m, bracket->clearance_m, 0.01);
 }
 
 // The profile a retraction is planned against covers the whole section: a catenary frame's drop tube,
