@@ -111,9 +111,11 @@ TEST(PtpNamespaces, HeadReportsTheSlavePortStateAndMeasuredOffset) {
     const std::lock_guard lock(m);
     if (h.ptp_offset_ns != 0) beat = h;
   });
+  // Only a status sent after a heartbeat with a measured offset: one sent before the head's first
+  // answer from ptp4l says LOST (a fresh CI machine once took the last of those).
   bus.subscribe<tg::device_status>("TG_DEVICE_F1", [&](const std::string&, const tg::device_status& s, int64_t) {
     const std::lock_guard lock(m);
-    if (s.kind == tg::device_status::KIND_PTP) ptp_device = s;
+    if (s.kind == tg::device_status::KIND_PTP && beat) ptp_device = s;
   });
   test::ChildProcess head({test::bin("tg-head"), "--config", cfg}, ns.dir + "/head");
   ASSERT_TRUE(test::wait_until([&] {
