@@ -161,8 +161,9 @@ int run_study(int argc, char** argv) {
     // The train leaves the tunnel: forward, once the zone would reach beyond its far end; in reverse,
     // once past its start (a reverse run may start within 25 m of the far end).
     const double s_now = motion.chainage_at(end_ns);
-    const bool reversing = (motion.direction_at(end_ns) != 0 ? motion.direction_at(end_ns) : motion.direction) < 0;
-    if ((!reversing && s_now > length_m - 25) || s_now < -5) break;
+    // The direction of travel (the scenario's while standing still): also the truth's below.
+    const int dir = motion.direction_at(end_ns) != 0 ? motion.direction_at(end_ns) : motion.direction;
+    if ((dir >= 0 && s_now > length_m - 25) || s_now < -5) break;
     // The arm: the controller follows the last command at its rate; the host reads its position.
     arm.step(end_ns);
     const auto rep = arm.report();
@@ -226,7 +227,6 @@ int run_study(int argc, char** argv) {
     std::vector<const eval::TruthObstacle*> fresh;
     truth_model.obstacles_near(s_now - 20.0, s_now + 30.0, &fresh);
     for (const auto* o : fresh) truth.obstacles[o->id] = *o;
-    const int dir = motion.direction_at(end_ns) != 0 ? motion.direction_at(end_ns) : motion.direction;
     truth.samples.push_back(truth_model.sample(end_ns, reported, true, dir));
     if (print_arm) {
       // As the arm is, and as it would be once at the command (a pose that only the moving collides in
