@@ -22,6 +22,7 @@ struct Lining {
   double lo_m = -INFINITY, hi_m = INFINITY;
   double sigma_m = 0;
   bool known = false;
+  bool absent = false;  // a face looking away from the lining: none within the window (Cells::faces_lining)
   double at(double s_m, double u_m) const { return std::clamp(c0_m + ds * (s_m - s0_m) + du * (u_m - u0_m), lo_m, hi_m); }
 };
 
@@ -69,7 +70,32 @@ class Cells {
       u_scale_.push_back(u_bins_.back() / perimeter_.back());
       max_u_ = std::max(max_u_, u_bins_.back());
     }
+    // Which cells look at the lining: an actuator's retraction moves it away from the lining, so its
+    // edges whose outward normal lies within kFacingAngle of the opposite direction do, and so does a
+    // corner's arc beside such an edge. A monitor contour is a strip along the lining: all of it
+    // counts (what it watches is only ever proud).
+    const double min_cos = std::cos(kFacingAngle_rad);
+    faces_.assign(static_cast<size_t>(actuators_ * max_u_), true);
+    for (int a = 0; a < actuators_ && !env.is_monitor(a); ++a) {
+      const Eigen::Vector2d towards_lining = -env.config().actuators[static_cast<size_t>(a)].retract_direction.normalized();
+      for (int ub = 0; ub < u_bins_[static_cast<size_t>(a)]; ++ub) {
+        const auto normals = env.edge_normals_at(a, (ub + 0.5) / u_scale_[static_cast<size_t>(a)]);
+        faces_[static_cast<size_t>(a * max_u_ + ub)] = normals[0].dot(towards_lining) >= min_cos || normals[1].dot(towards_lining) >= min_cos;
+      }
+    }
     inv_along_ = 1.0 / cfg.cell_along_m;
+  }
+  // How far from the direction towards the lining an edge may look and still look at it. The demo's
+  // outer faces look within 4 degrees of it, its inner faces 180 degrees off, and its end faces 95
+  // (along the arch), which count: where the lining comes within 20 mm of an antenna (a change of
+  // cross-section), its range noise puts lining points beside them, and at 60 degrees the lining
+  // itself stood out of a missing lining model there (reported as objects). Its mast's faces look 23,
+  // 67, 113 and 157 degrees off.
+  static constexpr double kFacingAngle_rad = 100.0 * 3.14159265358979323846 / 180.0;
+  // Whether cell (a, ub) of a watched contour looks at the lining (ub wrapped).
+  bool faces_lining(int a, int ub) const {
+    const int nu = u_bins_[static_cast<size_t>(a)];
+    return faces_[static_cast<size_t>(a * max_u_ + ((ub % nu) + nu) % nu)];
   }
   size_t size() const { return static_cast<size_t>(2 * actuators_ * s_bins_ * max_u_); }
   // Multiplications by precomputed inverses: these run for every zone point.
@@ -103,6 +129,7 @@ class Cells {
   double inv_along_ = 0;
   std::vector<double> perimeter_, u_scale_;
   std::vector<int> u_bins_;
+  std::vector<bool> faces_;  // (contour, u bin)
 };
 
 }  // namespace
@@ -199,6 +226,15 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     slot = static_cast<int32_t>(linings.size());
     Lining& l = linings.emplace_back();
     const int dir = z.direction, a = z.contour, sb = cells.s_bin(z.ahead_m), ub = cells.u_bin(a, z.u_m);
+    if (!cells.faces_lining(a, ub)) {
+      // Whatever lies near a face looking away from the lining is not the lining: an anchor's wires
+      // off an antenna's inner face filled its cells, became their "lining", and stood out of it by
+      // less than 15 mm (classed as the lining itself, and their blended returns as objects).
+      l.c0_m = l.lo_m = l.hi_m = cfg.lining_window_m;
+      l.sigma_m = cfg.fallback_sigma_m;
+      l.known = l.absent = true;
+      return l;
+    }
     const double perimeter = cells.perimeter(a);
     const double u0 = (ub + 0.5) * perimeter / cells.u_bins(a);
     samples.clear();
@@ -207,7 +243,7 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     for (int ds = -1; ds <= 1; ++ds) {
       for (int du = -1; du <= 1; ++du) {
         const long c = cells.index(dir, a, sb + ds, ub + du);
-        if (c < 0 || !known(static_cast<size_t>(c))) continue;
+        if (c < 0 || !known(static_cast<size_t>(c)) || !cells.faces_lining(a, ub + du)) continue;
         const Stat& st = cell_stat(static_cast<size_t>(c));
         double u = st.u_m;  // unwrapped across u = 0
         if (u - u0 > 0.5 * perimeter) u -= perimeter;
@@ -224,7 +260,7 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     for (int ds = -kFarCells; far && ds <= kFarCells; ++ds) {
       for (int du = -2; du <= 2; ++du) {
         const long c = cells.index(dir, a, sb + ds, ub + du);
-        if (c < 0 || !known(static_cast<size_t>(c))) continue;
+        if (c < 0 || !known(static_cast<size_t>(c)) || !cells.faces_lining(a, ub + du)) continue;
         const Stat& st = cell_stat(static_cast<size_t>(c));
         meds.push_back(st.median_m);
         sigmas.push_back(st.sigma_m);
@@ -266,10 +302,11 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
   // monitor contour (the lining between antennas) only what stands proud counts, up to the lining
   // window: nothing there can intrude, and the lining's distance to it is its own.
   const double band_edge = std::max(band_m, margin);
-  auto lining_of = [&](const envelope::ZonePoint& z, size_t ci, double* lining_m, double* sigma_m) {
+  auto lining_of = [&](const envelope::ZonePoint& z, size_t ci, double* lining_m, double* sigma_m, bool* absent) {
     const Lining& l = lining_at(z, ci);
     *lining_m = cfg.nominal_gap_m;
     *sigma_m = cfg.fallback_sigma_m;
+    *absent = l.absent;
     if (!l.known) return false;
     double u = z.u_m;
     const double perimeter = cells.perimeter(z.contour);
@@ -284,7 +321,8 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     if (z.clearance_m >= cfg.lining_window_m) continue;
     const bool monitor = env.is_monitor(z.contour);
     double lining_m, sigma_m;
-    const bool lining_known = lining_of(z, static_cast<size_t>(cell_of[i]), &lining_m, &sigma_m);
+    bool lining_absent;
+    const bool lining_known = lining_of(z, static_cast<size_t>(cell_of[i]), &lining_m, &sigma_m, &lining_absent);
     const double seed_proud = std::max(cfg.proud_sigmas * sigma_m, cfg.min_proud_m);
     const double grow_proud = std::min(seed_proud, std::max(cfg.grow_sigmas * sigma_m, cfg.min_grow_m));
     const double edge = monitor ? cfg.lining_window_m : band_edge;
@@ -325,7 +363,7 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     // What the decision needs: the clearance to the actuators' envelope (a monitor contour is not one).
     const auto real = monitor ? env.working().clearance({z.y_m, z.z_m}) : envelope::Clearance{distance, z.contour};
     const bool lining_noise = intrusion && lining_known && lining_m >= margin && proud < seed_proud;
-    r.candidates.push_back({static_cast<uint32_t>(i), seed, intrusion, lining_noise, static_cast<int8_t>(real.actuator),
+    r.candidates.push_back({static_cast<uint32_t>(i), seed, intrusion, lining_noise, lining_absent, static_cast<int8_t>(real.actuator),
                             static_cast<float>(real.plain_m), static_cast<float>(lining_m), static_cast<float>(proud),
                             static_cast<float>(sigma_m)});
   }

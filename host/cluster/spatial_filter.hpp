@@ -15,6 +15,11 @@
 // the contour changes quickly near the contour's corners), refitted without the cells that stand out of
 // it, so that an object filling a cell (a bracket) or a row of cells (a cable) does not become lining.
 // A point is proud when it is nearer the envelope than the lining by max(k sigma, min_proud_m).
+// Only the faces of an actuator that look at the lining (within 100 degrees of the way opposite its
+// retraction: its outer and end faces, and the corners beside them) have a lining model: beside an
+// inner face whatever is there is not the lining (anchor wires off an antenna's inner face were
+// their own "lining"), and the lining is taken to lie beyond the window (lining_window_m), so
+// everything in the band there is proud.
 // Pure.
 #pragma once
 
@@ -52,6 +57,8 @@ struct Candidate {
   bool seed;                 // a candidate proper; false: support (joins a cluster, cannot start one)
   bool intrusion;            // inside the inflated envelope
   bool lining_noise;         // ... only by the lining's noise: where the lining lies beyond the margin, out of it by less than a band seed
+  bool lining_absent;        // beside a face looking away from the lining: no lining model; proud_m is
+                             // then from the lining window (at least that far out of the lining)
   int8_t actuator;           // nearest actuator (exact)
   float clearance_m;         // exact signed distance to the plain working-position envelope (actuators)
   float lining_clearance_m;  // the lining's distance to the watched contour at this point (model)

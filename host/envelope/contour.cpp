@@ -134,4 +134,15 @@ ContourFrame::Coordinates ContourFrame::at(const Eigen::Vector2d& p) const {
   return c;
 }
 
+std::array<Eigen::Vector2d, 2> ContourFrame::edge_normals_at(double u_m) const {
+  const size_t n = v_.size();
+  double u = std::fmod(u_m, perimeter_m_);
+  if (u < 0) u += perimeter_m_;
+  for (size_t i = 0; i < n; ++i) {
+    if (u < edge_start_u_[i]) return {normal_[(i + n - 1) % n], normal_[i]};  // vertex i's fan
+    if (u < edge_start_u_[i] + length_[i]) return {normal_[i], normal_[i]};
+  }
+  return {normal_[n - 1], normal_[n - 1]};
+}
+
 }  // namespace tg::envelope

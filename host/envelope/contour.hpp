@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 
+#include <array>
+
 #include <algorithm>
 #include <optional>
 #include <string>
@@ -47,6 +49,9 @@ class ContourFrame {
   };
   Coordinates at(const Eigen::Vector2d& p) const;
   double perimeter_m() const { return perimeter_m_; }
+  // The outward unit normals of the edges that meet coordinate u (wrapped into 0 .. perimeter_m()):
+  // an edge's own twice, or, within a convex corner's arc, the edge's before it and the edge's after it.
+  std::array<Eigen::Vector2d, 2> edge_normals_at(double u_m) const;
 
  private:
   Polygon v_;                            // counter-clockwise

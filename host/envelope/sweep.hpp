@@ -127,6 +127,11 @@ class SweptEnvelope {
   bool is_monitor(int contour) const { return contour >= static_cast<int>(config_.actuators.size()); }
   // Length of each watched contour's coordinate u (ContourFrame::perimeter_m).
   double perimeter_m(int contour) const { return perimeter_m_[static_cast<size_t>(contour)]; }
+  // The outward normals of a watched contour's edges that meet coordinate u, at the working position
+  // (ContourFrame::edge_normals_at).
+  std::array<Eigen::Vector2d, 2> edge_normals_at(int contour, double u_m) const {
+    return frames_[static_cast<size_t>(contour)].edge_normals_at(u_m);
+  }
   // The corner radius of the contour coordinate (see ContourFrame): 10 cm of u is 11 degrees there.
   static constexpr double kCornerRadius_m = 0.5;
   // The distance grid covers the contours' bounding box grown by this much; farther watch distances

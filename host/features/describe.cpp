@@ -168,6 +168,8 @@ FeatureConfig parse_feature_config(config::Node& n) {
   c.flat_spread = n.number("flat_spread", {0, 10}, c.flat_spread);
   c.front_quantile = n.number("front_quantile", {0, 0.5}, c.front_quantile);
   c.shadow_reach_m = n.number("shadow_reach_m", {0, 2, "m"}, c.shadow_reach_m);
+  c.stray_points = static_cast<int>(n.integer("stray_points", {0, 100}, c.stray_points));
+  c.stray_reach_m = n.number("stray_reach_m", {0, 2, "m"}, c.stray_reach_m);
   c.chain_gap_m = n.number("chain_gap_m", {0, 5, "m"}, c.chain_gap_m);
   c.chain_offset_m = n.number("chain_offset_m", {0, 0.5, "m"}, c.chain_offset_m);
   c.chain_turn = n.number("chain_turn", {0, 2, "m/m"}, c.chain_turn);
@@ -201,6 +203,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   // Least-squares slope of the height above the lining along the track (anchor wires rise).
   double sum_s = 0, sum_s2 = 0, sum_h = 0, sum_sh = 0;
   int dir_sum = 0;
+  size_t lining_absent = 0;  // points beside faces looking away from the lining
   std::array<int, 4> per_actuator{};
   std::vector<std::pair<float, Eigen::Vector2f>> section;  // (clearance, y z)
   for (size_t k = 0; k < members.size(); ++k) {
@@ -237,6 +240,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     sum_h += height_here;
     sum_sh += z.s_m * height_here;
     dir_sum += z.direction;
+    lining_absent += cand.lining_absent;
     ++per_actuator[static_cast<size_t>(std::clamp<int>(cand.actuator, 0, 3))];
     section.emplace_back(clearance.back(), Eigen::Vector2f(z.y_m, z.z_m));
   }
@@ -280,7 +284,9 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   const double heading = ctx.curvature_per_m * (ss / n);
   const Eigen::Vector3d normal = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0, n_yz.x(), n_yz.y());
   const double proud_median = median(seed_proud.empty() ? proud : seed_proud);
-  const bool on_lining = !intrusion_only || proud_median >= cfg.lining_like_m;
+  // Most of it beside faces that look at the lining: its height and shape are measured from a lining.
+  const bool lining_modelled = 2 * lining_absent < members.size();
+  const bool on_lining = (!intrusion_only || proud_median >= cfg.lining_like_m) && lining_modelled;
   VolumeEstimate shape;
   if (lining_patch(intrusion_only, proud_median, o.actuator, cfg)) {
     // A patch of the lining itself (a change of cross-section) has no volume of its own: the PCA box,
@@ -303,8 +309,9 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   // A compact object stands on the lining beside the antennas; beside the arm's mast (actuator 0,
   // a metre and more from the lining) the "lining" of the filter's cells is whatever surface is
   // there, often the anchor's wires themselves, and moving a fragment of them "half its height off
-  // that lining" put it 0.46 m below the wire it was on (a false alarm in the anchor scenario).
-  const bool beside_lining = o.actuator != 0;
+  // that lining" put it 0.46 m below the wire it was on (a false alarm in the anchor scenario). The
+  // same beside an antenna's faces that look away from the lining, where there is no lining model.
+  const bool beside_lining = o.actuator != 0 && lining_modelled;
   if (o.obstacle_class == tg::obstacle::CLASS_RAISED_OBJECT && on_lining && beside_lining && n_yz.squaredNorm() > 0.5) {
     // Its across width: the box's extent across the track and the lining normal.
     const Eigen::Vector3d across_dir = normal.cross(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitX()).normalized();
@@ -490,15 +497,79 @@ void include_corridor_parts(std::vector<Obstacle>& obstacles, const std::vector<
   }
 }
 
+namespace {
+
+// Part s joins obstacle p (absorb_blend_shadows, absorb_strays): its points, profile and span; p
+// keeps its own position, size, class and clearance at the working position (the nearer).
+void absorb(Obstacle& p, const Obstacle& s) {
+  p.clearance_now_m = std::min(p.clearance_now_m, s.clearance_now_m);
+  p.profile_yz_m.insert(p.profile_yz_m.end(), s.profile_yz_m.begin(), s.profile_yz_m.end());
+  p.points += s.points;
+  p.min_m = p.min_m.cwiseMin(s.min_m);
+  p.max_m = p.max_m.cwiseMax(s.max_m);
+  p.chainage_near_m = std::min(p.chainage_near_m, s.chainage_near_m);
+  p.chainage_far_m = std::max(p.chainage_far_m, s.chainage_far_m);
+  p.distance_ahead_m = std::min(p.distance_ahead_m, s.distance_ahead_m);
+}
+
+// Removes the absorbed, order kept.
+void remove_gone(std::vector<Obstacle>& obs, const std::vector<bool>& gone) {
+  size_t w = 0;
+  for (size_t k = 0; k < obs.size(); ++k) {
+    if (gone[k]) continue;
+    // Not onto itself: a vector moved onto itself is left empty (every profile was lost that way once,
+    // and the decision planned without them).
+    if (w != k) obs[w] = std::move(obs[k]);
+    ++w;
+  }
+  obs.resize(w);
+}
+
+// Obstacles in order of size, largest first, so that a part joins the largest that can take it.
+std::vector<size_t> by_size(const std::vector<Obstacle>& obs) {
+  std::vector<size_t> order(obs.size());
+  for (size_t k = 0; k < obs.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return obs[a].points > obs[b].points; });
+  return order;
+}
+
+}  // namespace
+
+void absorb_strays(std::vector<Obstacle>& obs, int stray_points, double reach_m) {
+  constexpr double kSpanSlack_m = 0.05;  // a stray within the obstacle's span, give or take
+  if (reach_m <= 0 || stray_points <= 0 || obs.size() < 2) return;
+  std::vector<bool> gone(obs.size(), false);
+  const double reach2 = reach_m * reach_m;
+  for (size_t pi : by_size(obs)) {
+    if (gone[pi]) continue;
+    Obstacle& p = obs[pi];
+    const int8_t c = p.obstacle_class;
+    if (c != tg::obstacle::CLASS_CABLE && c != tg::obstacle::CLASS_ANCHOR_SECTION && c != tg::obstacle::CLASS_CATENARY_FRAME) continue;
+    if (p.points <= stray_points) continue;
+    // Near its own profile, not the strays' it has taken: they do not reach further.
+    const size_t own = p.profile_yz_m.size();
+    for (size_t si = 0; si < obs.size(); ++si) {
+      if (si == pi || gone[si]) continue;
+      const Obstacle& s = obs[si];
+      if (s.points > stray_points || s.direction != p.direction || s.actuator != p.actuator || s.clearance_m < p.clearance_m) continue;
+      if (s.chainage_near_m < p.chainage_near_m - kSpanSlack_m || s.chainage_far_m > p.chainage_far_m + kSpanSlack_m) continue;
+      bool near = false;
+      for (const auto& a : s.profile_yz_m) {
+        for (size_t k = 0; k < own && !near; ++k) near = (a - p.profile_yz_m[k]).cast<double>().squaredNorm() <= reach2;
+      }
+      if (!near) continue;
+      absorb(p, s);
+      gone[si] = true;
+    }
+  }
+  remove_gone(obs, gone);
+}
+
 void absorb_blend_shadows(std::vector<Obstacle>& obs, double reach_m) {
   constexpr double kShadowOverlap_m = 0.02;  // a shadow begins where its object ends, give or take
   if (reach_m <= 0 || obs.size() < 2) return;
   std::vector<bool> gone(obs.size(), false);
-  // Objects in order of size, so that a shadow joins the largest that casts it.
-  std::vector<size_t> order(obs.size());
-  for (size_t k = 0; k < obs.size(); ++k) order[k] = k;
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return obs[a].points > obs[b].points; });
-  for (size_t pi : order) {
+  for (size_t pi : by_size(obs)) {
     if (gone[pi]) continue;
     Obstacle& p = obs[pi];
     // Only behind compact objects: a frame's or the lining's small neighbours are as likely parts of
@@ -519,26 +590,11 @@ void absorb_blend_shadows(std::vector<Obstacle>& obs, double reach_m) {
       if (s_near < p_far - kShadowOverlap_m || s_near - p_far > reach_m) continue;
       if (s.height_m > p.height_m + 0.01) continue;
       if (std::hypot(s.lateral_m - p.lateral_m, s.vertical_m - p.vertical_m) > p.height_m + 0.05) continue;
-      p.clearance_now_m = std::min(p.clearance_now_m, s.clearance_now_m);  // clearance_m: the object's, the nearer
-      p.profile_yz_m.insert(p.profile_yz_m.end(), s.profile_yz_m.begin(), s.profile_yz_m.end());
-      p.points += s.points;
-      p.min_m = p.min_m.cwiseMin(s.min_m);
-      p.max_m = p.max_m.cwiseMax(s.max_m);
-      p.chainage_near_m = std::min(p.chainage_near_m, s.chainage_near_m);
-      p.chainage_far_m = std::max(p.chainage_far_m, s.chainage_far_m);
-      p.distance_ahead_m = std::min(p.distance_ahead_m, s.distance_ahead_m);
+      absorb(p, s);
       gone[si] = true;
     }
   }
-  size_t w = 0;
-  for (size_t k = 0; k < obs.size(); ++k) {
-    if (gone[k]) continue;
-    // Not onto itself: a vector moved onto itself is left empty (every profile was lost that way once,
-    // and the decision planned without them).
-    if (w != k) obs[w] = std::move(obs[k]);
-    ++w;
-  }
-  obs.resize(w);
+  remove_gone(obs, gone);
 }
 
 }  // namespace tg::features

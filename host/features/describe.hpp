@@ -40,6 +40,8 @@ struct FeatureConfig {
   double flat_spread = 1.5;           // clearances spread (robust sigma) within this many noise sigmas: one surface
   double front_quantile = 0.1;        // a compact object's face: this quantile of its points' distance ahead (describe.cpp)
   double shadow_reach_m = 0.4;        // blended returns beyond a raised object are its own up to this far (absorb_blend_shadows)
+  int stray_points = 5;               // a cluster of at most this many points ... (absorb_strays)
+  double stray_reach_m = 0.5;         // ... this near a wire or a frame, within its span, is a part of it (0: never)
   double chain_gap_m = 0.6;           // fragments of one cable: at most this far apart along the track (classify_chains) ...
   double chain_offset_m = 0.04;       // ... and this near in the cross-section ...
   double chain_turn = 0.25;           // ... plus this much per metre of gap (an anchor wire rises)
@@ -86,6 +88,18 @@ void classify_chains(std::vector<Obstacle>& obstacles, const FeatureConfig& conf
 // height + 5 cm), beginning where it ends and at most shadow_reach_m beyond (along the direction of
 // travel; 0: never). In place, order kept.
 void absorb_blend_shadows(std::vector<Obstacle>& obstacles, double shadow_reach_m);
+
+// The same beside a wire or a frame: where the beams meet an anchor's wires and the lining behind
+// them less than a return separation (0.5 m) apart, the blends lie on the beams between the two, and
+// three of them beside an anchor's wires, 0.32 m from them and 12 cm inside the envelope, were
+// reported as an obstacle of their own (a false alarm while the anchor itself alarmed). So a stray (at
+// most stray_points points) within the span along the track of a cable, an anchor section or a
+// catenary frame (classify_chains has run), of the same direction and actuator, no nearer the envelope
+// than it (so its clearance stands), and with a profile point within stray_reach_m of that obstacle's
+// own profile in the cross-section (not the strays it has taken), is absorbed by the largest such
+// obstacle, as a shadow is: its points, profile and span go to it, so the decision plans against
+// every point it had before. In place, order kept.
+void absorb_strays(std::vector<Obstacle>& obstacles, int stray_points, double stray_reach_m);
 
 // A retracted arm is nearest what the working zone does not watch. A catenary frame's upper part
 // lies near the working envelope (an obstacle); its lower tubes lie in the retraction corridors (the

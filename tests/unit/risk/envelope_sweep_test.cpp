@@ -292,5 +292,23 @@ TEST(ContourFrame, CoordinateAlongTheContourIsContinuousAroundCorners) {
   EXPECT_NEAR(f.at({0.3, 1.05}).u_m, f.at({0.3, 1.2}).u_m, 1e-12);
 }
 
+TEST(ContourFrame, TheEdgesMeetingACoordinateAreItsEdgeOrTheTwoBesideItsCorner) {
+  const Polygon square = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  ContourFrame f(square, 0.1);
+  const Eigen::Vector2d down(0, -1), right(1, 0), up(0, 1), left(-1, 0);
+  // Points beside an edge and beside a corner (nearest the vertex: its arc); u wraps.
+  const std::vector<std::pair<Eigen::Vector2d, std::array<Eigen::Vector2d, 2>>> cases{
+      {{0.5, -0.2}, {down, down}}, {{1.2, 0.3}, {right, right}}, {{0.3, 1.05}, {up, up}}, {{-0.1, 0.9}, {left, left}},
+      {{1.1, 1.1}, {right, up}},   {{1.2, -0.05}, {down, right}}, {{-0.1, -0.3}, {left, down}}};
+  for (const auto& [p, expected] : cases) {
+    const double u = f.at(p).u_m;
+    for (const double wrapped : {u, u + f.perimeter_m(), u - f.perimeter_m()}) {
+      const auto normals = f.edge_normals_at(wrapped);
+      EXPECT_NEAR((normals[0] - expected[0]).norm(), 0.0, 1e-12) << p.transpose() << " u " << wrapped;
+      EXPECT_NEAR((normals[1] - expected[1]).norm(), 0.0, 1e-12) << p.transpose() << " u " << wrapped;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tg::envelope

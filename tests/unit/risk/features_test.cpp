@@ -318,6 +318,46 @@ TEST(Shadow, BlendedReturnsBeyondABoltJoinItAndEverythingElseStaysAsItWas) {
   EXPECT_EQ(two.size(), 2u);
 }
 
+// Blends beside an anchor's wires (three returns 0.32 m from them, reported as an obstacle of their
+// own while the anchor alarmed) join the wires; a stray outside the wires' span, nearer the envelope
+// than they are, beside another actuator or beyond the reach stays its own.
+TEST(Stray, AFewReturnsBesideAWireWithinItsSpanJoinItAndOthersStayTheirOwn) {
+  auto part = [](Obstacle o, int points, double clearance_m, float y, float z) {
+    o.points = points;
+    o.clearance_m = o.clearance_now_m = clearance_m;
+    o.profile_yz_m = {Eigen::Vector2f(y, z), Eigen::Vector2f(y + 0.01f, z + 0.01f)};
+    return o;
+  };
+  Obstacle wire = part(fragment(160.0, 4.0, 1.40, 6.67, 0.02, 0.10, 1), 800, -0.124, 1.40f, 6.67f);
+  wire.obstacle_class = kAnchor;
+  std::vector<Obstacle> obs{part(fragment(162.50, 0.11, 1.56, 6.91, 0.002, 0.05, 1), 3, -0.116, 1.56f, 6.91f),  // the blends
+                            wire,
+                            part(fragment(163.50, 0.05, 1.56, 6.91, 0.01, 0.05, 1), 3, -0.130, 1.56f, 6.91f),  // nearer
+                            part(fragment(165.00, 0.05, 1.56, 6.91, 0.01, 0.05, 1), 3, -0.110, 1.56f, 6.91f),  // beyond its span
+                            part(fragment(162.00, 0.05, 1.56, 6.91, 0.01, 0.05, 2), 3, -0.110, 1.56f, 6.91f),  // another actuator
+                            part(fragment(163.00, 0.05, 1.98, 6.91, 0.01, 0.05, 1), 3, -0.110, 1.98f, 6.91f),  // 0.62 m away
+                            part(fragment(161.00, 0.05, 1.56, 6.91, 0.01, 0.05, 1), 6, -0.110, 1.56f, 6.91f)};  // too many points
+  const FeatureConfig cfg;
+  absorb_strays(obs, cfg.stray_points, cfg.stray_reach_m);
+  ASSERT_EQ(obs.size(), 6u);
+  EXPECT_EQ(obs[0].points, 803);  // the wire, first now, with the blends' points and profile
+  EXPECT_EQ(obs[0].profile_yz_m.size(), 4u);
+  EXPECT_NEAR(obs[0].clearance_m, -0.124, 1e-12);
+  EXPECT_NEAR(obs[0].lateral_m, 1.40, 1e-12);
+  EXPECT_NEAR(obs[1].clearance_m, -0.130, 1e-12);
+  EXPECT_NEAR(obs[2].chainage_near_m, 165.00, 1e-12);
+  EXPECT_EQ(obs[3].actuator, 2);
+  EXPECT_NEAR(obs[4].lateral_m, 1.98, 1e-12);
+  EXPECT_EQ(obs[5].points, 6);
+  // Beside a raised object (a bolt's blends are absorb_blend_shadows' case) or with reach 0: nothing joins.
+  std::vector<Obstacle> bolt{wire, part(fragment(162.50, 0.11, 1.56, 6.91, 0.002, 0.05, 1), 3, -0.116, 1.56f, 6.91f)};
+  bolt[0].obstacle_class = kRaised;
+  absorb_strays(bolt, cfg.stray_points, cfg.stray_reach_m);
+  EXPECT_EQ(bolt.size(), 2u);
+  bolt[0].obstacle_class = kAnchor;
+  absorb_strays(bolt, cfg.stray_points, 0.0);
+  EXPECT_EQ(bolt.size(), 2u);
+}
 
 // A retracted arm's nearest obstacle part lies in its retraction corridor: an obstacle's "now"
 // clearance takes what the corridors hold at its chainage (within the reach), never rises, and the

@@ -112,6 +112,37 @@ TEST(SpatialFilter, LiningReachingIntoTheInflatedEnvelopeIsAnIntrusion) {
   EXPECT_DOUBLE_EQ(o.volume_m3, o.box.volume_m3());
 }
 
+TEST(SpatialFilter, AWireOffAnAntennasInnerFaceIsAnObstacleNotTheLining) {
+  // An anchor's wire (10 mm) 20 mm from antenna 1's inner face, which looks away from the lining
+  // towards the tunnel's middle, 4 m long, 5-9 m ahead. Nothing else lies near that face, so the
+  // wire's points filled its lining cells, became their "lining", stood less than 15 mm out of it, and
+  // the wire was reported as the lining itself (a change of cross-section). There is no lining model
+  // beside such a face: the wire is a cable all along, 20 mm from the antenna.
+  const auto env_cfg = risk_test::demo_envelope();
+  const Eigen::Vector2d a(1.086, 6.873), b(1.811, 6.245);  // the inner face (deploy/config/demo/host.yaml)
+  const Eigen::Vector2d retract = env_cfg.actuators[1].retract_direction;
+  const double radius = 0.005, gap = 0.02;
+  const Eigen::Vector2d axis = 0.5 * (a + b) + (gap + radius) * retract;  // the face's outward normal is the retraction's way
+  SceneConfig scene;
+  const double x0 = 0.75 + 5.0, length = 4.0;
+  scene.bars.push_back({{x0, axis.x(), axis.y()}, length, radius});
+  envelope::SweptEnvelope env(env_cfg);
+  ASSERT_NEAR(env.classify({x0 + 2, axis.x(), axis.y()}, 0).clearance_m, gap + radius, 0.003) << "the wire where it was meant";
+  const auto d = run(scene, env_cfg);
+  // The heads see it from below, its side away from the antenna (1 cm further than its nearest).
+  double near = INFINITY, far = -INFINITY, least = INFINITY;
+  for (const auto& o : d.obstacles) {
+    EXPECT_NE(o.obstacle_class, tg::obstacle::CLASS_CROSS_SECTION_CHANGE + 0) << o.points << " points " << o.distance_ahead_m << " m ahead";
+    if (o.actuator != 1) continue;
+    EXPECT_EQ(o.obstacle_class, tg::obstacle::CLASS_CABLE + 0) << o.points << " points " << o.distance_ahead_m << " m ahead";
+    near = std::min(near, o.chainage_near_m);
+    far = std::max(far, o.chainage_far_m);
+    least = std::min(least, o.clearance_m);
+  }
+  EXPECT_NEAR(least, gap, 0.01);  // the requirement: clearance error <= 1 cm
+  EXPECT_GT(far - near, 0.5 * length) << "the wire is seen along much of its length";
+}
+
 TEST(SpatialFilter, LiningJustBeyondTheMarginIsNotAnIntrusionWhereverItsNoiseReaches) {
   // Antenna 2 raised by 55 mm (the section narrowed by 55 mm there): the lining is 45-50 mm from it,
   // 15-20 mm beyond the 30 mm margin. Its range noise (1 cm across the lining a few metres ahead, in
