@@ -187,6 +187,22 @@ TEST(Position, TallBracketIsReportedAtItsVolumesCentreNotAtItsPointsMean) {
   EXPECT_NEAR(o.chainage_m, 100 + x0 + 0.02, 0.02);
 }
 
+TEST(Position, ABlockOffAnAntennasInnerFaceIsReportedWhereItIsWithNoLiningToMoveItOff) {
+  // A 40 mm block 50 mm off antenna 1's inner face (which looks away from the lining: no lining model
+  // there), 6 m ahead. A compact object beside the lining is placed half its height out of the lining;
+  // here there is no lining to measure its height from, so it stays at its points.
+  const auto env_cfg = risk_test::demo_envelope();
+  const Eigen::Vector2d a(1.086, 6.873), b(1.811, 6.245);  // the inner face (deploy/config/demo/host.yaml)
+  const Eigen::Vector2d c = 0.5 * (a + b) + 0.05 * env_cfg.actuators[1].retract_direction;
+  const double x0 = 6.75, half = 0.02;
+  const auto found = largest_obstacle({{x0, c.x() - half, c.y() - half}, {x0 + 2 * half, c.x() + half, c.y() + half}});
+  ASSERT_TRUE(found);
+  EXPECT_EQ(found->actuator, 1);
+  EXPECT_EQ(found->obstacle_class, 1);  // raised object
+  const Eigen::Vector3d centre(x0 + half, c.x(), c.y());
+  EXPECT_LT((found->centroid_m - centre).norm(), 0.025) << (found->centroid_m - centre).transpose();
+}
+
 TEST(Position, WideBracketIsReportedAtItsMiddleAlongTheTrackNotAtItsFace) {
   // A bracket 100 mm along the track, 150 mm across, 140 mm out of the lining above antenna 2, 6 m
   // ahead: its echoes are pure, from its face (most) and its top; the points' mean sits at the face's
