@@ -146,8 +146,12 @@ int8_t classify(const Obstacle& o, double along_m, double across_m, double slope
   // cross-section comes that near without meeting the antennas first, and the filter's "lining" there
   // is whatever is there (the anchor's wires were reported as cross-section changes).
   if (lining_patch(intrusion_only, proud_median_m, o.actuator, c)) return tg::obstacle::CLASS_CROSS_SECTION_CHANGE;
-  if (along_m >= c.long_m && along_m >= c.elongation * across_m && across_m <= c.thin_m) {
-    return std::abs(slope) > c.slope ? tg::obstacle::CLASS_ANCHOR_SECTION : tg::obstacle::CLASS_CABLE;
+  if (along_m >= c.long_m && along_m >= c.elongation * across_m) {
+    const bool rises = std::abs(slope) > c.slope;
+    // Long along the track and leaving the lining: an anchor's wires, however many side by side (no
+    // frame is long along the track).
+    if (rises) return tg::obstacle::CLASS_ANCHOR_SECTION;
+    if (across_m <= c.thin_m) return tg::obstacle::CLASS_CABLE;
   }
   if (o.box.extent_m[0] > c.compact_max_m) return tg::obstacle::CLASS_CATENARY_FRAME;
   return tg::obstacle::CLASS_RAISED_OBJECT;
@@ -410,13 +414,34 @@ void classify_frames(std::vector<Obstacle>& obs) {
     b = Eigen::Vector4d(std::min(b[0], obs[k].lateral_m), std::min(b[1], obs[k].vertical_m), std::max(b[2], obs[k].lateral_m),
                         std::max(b[3], obs[k].vertical_m));
   }
+  // An anchor section's wires near the anchor point diverge across the section, and their wide
+  // fragments side by side look like a frame's: a group with a member beside an anchor section (a
+  // rising chain, or a rising cluster of its own) is a part of it. On anchor_section.yaml 194 of the
+  // anchor's 637 reports, holding most of its points, had been frames.
+  std::vector<size_t> anchors;
+  for (size_t k = 0; k < obs.size(); ++k)
+    if (obs[k].obstacle_class == tg::obstacle::CLASS_ANCHOR_SECTION) anchors.push_back(k);
+  auto beside_anchor = [&](const Obstacle& o) {
+    for (size_t a : anchors) {
+      if (obs[a].direction == o.direction && beside(o, obs[a])) return true;
+    }
+    return false;
+  };
+  std::vector<bool> anchor_group(obs.size(), false);
+  for (size_t k = 0; k < obs.size(); ++k)
+    if (part(obs[k]) && beside_anchor(obs[k])) anchor_group[group[k]] = true;
   for (size_t k = 0; k < obs.size(); ++k) {
     const auto& b = box[group[k]];
-    if (part(obs[k]) && std::hypot(b[2] - b[0], b[3] - b[1]) > kFrameSpread_m) obs[k].obstacle_class = tg::obstacle::CLASS_CATENARY_FRAME;
+    if (!part(obs[k])) continue;
+    if (anchor_group[group[k]]) {
+      obs[k].obstacle_class = tg::obstacle::CLASS_ANCHOR_SECTION;
+    } else if (std::hypot(b[2] - b[0], b[3] - b[1]) > kFrameSpread_m) {
+      obs[k].obstacle_class = tg::obstacle::CLASS_CATENARY_FRAME;
+    }
   }
-  // Then the small fragments beside a frame: a "raised object" of any width whose span along the track
-  // meets a frame's (within kFrameGap_m) and lies within kFrameLink_m of it across the section is a
-  // part of its tubes. Over generated runs, 38 % of a frame's reports were such fragments called raised
+  // Then the small fragments beside an anchor section (parts of it, as above) and beside a frame: a
+  // "raised object" of any width whose span along the track meets a frame's (within kFrameGap_m) and
+  // lies within kFrameLink_m of it across the section is a part of its tubes. Over generated runs, 38 % of a frame's reports were such fragments called raised
   // objects (a thin tube seen end-on far ahead), and 2 % of the raised objects' reports lay that near a
   // frame.
   std::vector<size_t> frames;
@@ -424,6 +449,10 @@ void classify_frames(std::vector<Obstacle>& obs) {
     if (obs[k].obstacle_class == tg::obstacle::CLASS_CATENARY_FRAME) frames.push_back(k);
   for (auto& o : obs) {
     if (o.obstacle_class != tg::obstacle::CLASS_RAISED_OBJECT) continue;
+    if (beside_anchor(o)) {
+      o.obstacle_class = tg::obstacle::CLASS_ANCHOR_SECTION;
+      continue;
+    }
     for (size_t f : frames) {
       const Obstacle& frame = obs[f];
       if (frame.direction == o.direction && beside(o, frame)) {

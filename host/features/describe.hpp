@@ -4,12 +4,14 @@
 // clearance to the envelope (robust: a low quantile, not the single nearest point, which range noise
 // sets), and its class from geometry:
 //   cable               long along the track, thin, lying along the lining
-//   anchor section      long along the track, thin, but leaving the lining (the wires rise to the anchor)
+//   anchor section      long along the track and leaving the lining (the wires rise to the anchor), one
+//                       wire or several side by side
 //   cross-section change the lining itself (not proud of the local lining model) reaching into the envelope
 //   catenary frame      larger than a bracket (> compact_max_m), not long along the track
 //   raised object       compact, standing out of the lining (bolt, bracket, plate)
 // and then from context (classify_chains): fragments in a row along the track make a cable or an anchor
-// section, wide fragments side by side across the section a catenary frame.
+// section, wide fragments side by side across the section a catenary frame, or a part of an anchor
+// section when one of them lies beside it.
 // Pure.
 #pragma once
 
@@ -72,8 +74,10 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
 // fragments side by side across the section at one chainage, each alone like a bracket: a group of
 // them spread over more than 0.5 m of the section is a frame, and so is a "raised object" of any width
 // beside a frame (its span along the track within 0.15 m of the frame's, within 1.2 m across: the
-// end of a thin tube). Only the class changes: what the
-// decision uses (clearances, profiles, spans) stays as each fragment's own.
+// end of a thin tube). But an anchor's wires near the anchor point diverge across the section: a
+// group of wide fragments with one of them beside an anchor section (as near), and a "raised object"
+// beside one, are parts of the anchor section. Only the class changes: what the decision uses
+// (clearances, profiles, spans) stays as each fragment's own.
 void classify_chains(std::vector<Obstacle>& obstacles, const FeatureConfig& config);
 
 // The beams meet the lining at a grazing angle, and the part of a beam's footprint that misses an

@@ -299,6 +299,53 @@ TEST(Class, ThinFragmentsBesideAFrameAreItsPartsAndABoltFurtherOnIsNot) {
   EXPECT_EQ(obs[5].obstacle_class, kRaised);
 }
 
+TEST(Class, WideFragmentsBesideAnAnchorSectionArePartsOfItAndAFrameElsewhereIsAFrame) {
+  // A wire rising from the lining (a chain of thin fragments, an anchor section); where it nears the
+  // anchor point its wires diverge: wide fragments side by side across the section, as a frame's, and
+  // a small one, beside the chain's last fragment. The same wide parts 10 m further on, with no wire
+  // beside them, are a frame.
+  std::vector<Obstacle> obs;
+  for (int k = 0; k < 6; ++k) obs.push_back(fragment(120.0 + 0.45 * k, 0.15, 0.40, 7.70 - 0.045 * k, 0.02, 0.05 + 0.045 * k));
+  for (int k = 0; k < 3; ++k) obs.push_back(fragment(122.30 + 0.02 * k, 0.12, 0.10 + 0.3 * k, 7.4 - 0.05 * k, 0.06, 0.30));
+  obs.push_back(fragment(122.35, 0.03, 0.45, 7.40, 0.012, 0.25));
+  for (int k = 0; k < 3; ++k) obs.push_back(fragment(132.30 + 0.02 * k, 0.12, 0.10 + 0.3 * k, 7.4 - 0.05 * k, 0.06, 0.30));
+  classify_chains(obs, FeatureConfig{});
+  for (int k = 0; k < 10; ++k) EXPECT_EQ(obs[static_cast<size_t>(k)].obstacle_class, kAnchor) << k;
+  for (int k = 10; k < 13; ++k) EXPECT_EQ(obs[static_cast<size_t>(k)].obstacle_class, kFrame) << k;
+}
+
+// An anchor's wires side by side in one cluster: long along the track, too wide for a cable, rising
+// from the lining: an anchor section (no frame is long along the track). The same wires level with
+// the lining are not.
+TEST(Class, WiresSideBySideRisingFromTheLiningAreAnAnchorSectionLevelOnesAreNot) {
+  const envelope::SweptEnvelope env(risk_test::demo_envelope());
+  for (const double rise : {0.10, 0.0}) {
+    std::vector<densify::DensePoint> map;
+    std::vector<envelope::ZonePoint> zone;
+    std::vector<cluster::Candidate> candidates;
+    cluster::Clusters clusters;
+    clusters.members.emplace_back();
+    for (int w = 0; w < 2; ++w) {
+      for (int k = 0; k <= 100; ++k) {
+        const float s = 6.0f + 0.02f * static_cast<float>(k), y = 0.25f * static_cast<float>(w), z = 7.70f - static_cast<float>(rise) * (s - 6.0f);
+        const auto i = static_cast<uint32_t>(map.size());
+        map.push_back({Eigen::Vector3f(s, y, z), 0, 100, 0, 1, 0});
+        zone.push_back({i, 1, 2, 0, true, s, s - 0.75f, y, z, -0.01f, 1.0f});
+        candidates.push_back({i, true, true, false, false, 2, -0.01f, 0.10f, static_cast<float>(0.05 + rise * (s - 6.0)), 0.01f});
+        clusters.members.back().push_back(i);
+      }
+    }
+    const Context ctx{map, zone, candidates, &env, 100.0, 0.0};
+    const auto obs = describe(clusters, ctx, FeatureConfig{});
+    ASSERT_EQ(obs.size(), 1u);
+    if (rise > 0) {
+      EXPECT_EQ(obs[0].obstacle_class, kAnchor);
+    } else {
+      EXPECT_NE(obs[0].obstacle_class, kAnchor);
+    }
+  }
+}
+
 TEST(Shadow, BlendedReturnsBeyondABoltJoinItAndEverythingElseStaysAsItWas) {
   // A bolt 100 mm proud at 120.00-120.03 m; 0.2 m beyond it a cluster of its blends (nearer the lining,
   // so less proud and further from the envelope); a second, taller bolt 0.3 m beyond; a cluster beyond
