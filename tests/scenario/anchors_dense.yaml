@@ -12,7 +12,8 @@
 # (R 5500 m right). The wires there lie off antenna 1's inner face, where they had been their own
 # "lining" (classed as the lining itself); that face now has no lining model
 # (host/cluster/README.md), and a stray of a few points beside a wire or a frame within its span
-# joins it (features::absorb_strays): 0 false alarms here and on seed 131, class 54 -> 68 %.
+# joins it (features::absorb_strays): 0 false alarms here and on seed 131, class 54 -> 68 %
+# (73 % once an anchor's wires side by side are an anchor section rather than a frame).
 # A run of this tunnel from chainage 128 did not show the blends: they depend on the exact frames.
 name: anchors_dense
 tunnel: {section: double_track_default, length_m: 420, alignment: {radius_m: 5500, turn: left}}
