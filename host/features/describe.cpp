@@ -441,9 +441,9 @@ void classify_frames(std::vector<Obstacle>& obs) {
   }
   // Then the small fragments beside an anchor section (parts of it, as above) and beside a frame: a
   // "raised object" of any width whose span along the track meets a frame's (within kFrameGap_m) and
-  // lies within kFrameLink_m of it across the section is a part of its tubes. Over generated runs, 38 % of a frame's reports were such fragments called raised
-  // objects (a thin tube seen end-on far ahead), and 2 % of the raised objects' reports lay that near a
-  // frame.
+  // lies within kFrameLink_m of it across the section is a part of its tubes. Over generated runs,
+  // 38 % of a frame's reports were such fragments called raised objects (a thin tube seen end-on far
+  // ahead), and 2 % of the raised objects' reports lay that near a frame.
   std::vector<size_t> frames;
   for (size_t k = 0; k < obs.size(); ++k)
     if (obs[k].obstacle_class == tg::obstacle::CLASS_CATENARY_FRAME) frames.push_back(k);
