@@ -76,8 +76,9 @@ class Cells {
     // counts (what it watches is only ever proud).
     const double min_cos = std::cos(kFacingAngle_rad);
     faces_.assign(static_cast<size_t>(actuators_ * max_u_), true);
-    for (int a = 0; a < actuators_ && !env.is_monitor(a); ++a) {
-      const Eigen::Vector2d towards_lining = -env.config().actuators[static_cast<size_t>(a)].retract_direction.normalized();
+    const int moving = static_cast<int>(e.actuators.size());  // the actuators come first among the contours
+    for (int a = 0; a < moving; ++a) {
+      const Eigen::Vector2d towards_lining = -e.actuators[static_cast<size_t>(a)].retract_direction.normalized();
       for (int ub = 0; ub < u_bins_[static_cast<size_t>(a)]; ++ub) {
         const auto normals = env.edge_normals_at(a, (ub + 0.5) / u_scale_[static_cast<size_t>(a)]);
         faces_[static_cast<size_t>(a * max_u_ + ub)] = normals[0].dot(towards_lining) >= min_cos || normals[1].dot(towards_lining) >= min_cos;

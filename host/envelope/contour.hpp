@@ -4,9 +4,8 @@
 
 #include <Eigen/Core>
 
-#include <array>
-
 #include <algorithm>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>

@@ -583,8 +583,8 @@ void absorb_strays(std::vector<Obstacle>& obs, int stray_points, double reach_m)
       if (s.points > stray_points || s.direction != p.direction || s.actuator != p.actuator || s.clearance_m < p.clearance_m) continue;
       if (s.chainage_near_m < p.chainage_near_m - kSpanSlack_m || s.chainage_far_m > p.chainage_far_m + kSpanSlack_m) continue;
       bool near = false;
-      for (const auto& a : s.profile_yz_m) {
-        for (size_t k = 0; k < own && !near; ++k) near = (a - p.profile_yz_m[k]).cast<double>().squaredNorm() <= reach2;
+      for (size_t j = 0; j < s.profile_yz_m.size() && !near; ++j) {
+        for (size_t k = 0; k < own && !near; ++k) near = (s.profile_yz_m[j] - p.profile_yz_m[k]).cast<double>().squaredNorm() <= reach2;
       }
       if (!near) continue;
       absorb(p, s);

@@ -93,8 +93,8 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
     d.blockers.push_back(std::move(b));
   }
   // An obstacle's parts in the corridors, at the arm's pose (features::include_corridor_parts): within
-  // 0.15 m along the track (as the tracker's default gate), since one object's parts seen from different distances span
-  // slightly different chainages (a frame is 0.25 m wide along the track).
+  // 0.15 m along the track (as the tracker's default gate), since one object's parts seen from
+  // different distances span slightly different chainages (a frame is 0.25 m wide along the track).
   constexpr double kCorridorPartReach_m = 0.15;
   features::include_corridor_parts(d.obstacles, d.blockers, kCorridorPartReach_m);
   return d;

@@ -162,7 +162,8 @@ int run_study(int argc, char** argv) {
     // once past its start (a reverse run may start within 25 m of the far end).
     const double s_now = motion.chainage_at(end_ns);
     // The direction of travel (the scenario's while standing still): also the truth's below.
-    const int dir = motion.direction_at(end_ns) != 0 ? motion.direction_at(end_ns) : motion.direction;
+    const int moving_dir = motion.direction_at(end_ns);
+    const int dir = moving_dir != 0 ? moving_dir : motion.direction;
     if ((dir >= 0 && s_now > length_m - 25) || s_now < -5) break;
     // The arm: the controller follows the last command at its rate; the host reads its position.
     arm.step(end_ns);
