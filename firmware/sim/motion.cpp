@@ -69,6 +69,15 @@ int ConstantSpeedMotion::direction_at(int64_t t_ns) const {
   return std::abs(v) < 0.01 ? 0 : (v > 0 ? 1 : -1);
 }
 
+std::optional<int64_t> ConstantSpeedMotion::rests_from_ns() const {
+  // The last knot's speed is kept for ever; the same standstill threshold as direction_at.
+  constexpr double kStill_m_s = 0.01;
+  if (!knots_) return speed_m_s < kStill_m_s ? std::optional<int64_t>(epoch_ns) : std::nullopt;
+  const Knot& last = knots_->back();
+  if (std::abs(last.v_m_s) >= kStill_m_s) return std::nullopt;
+  return epoch_ns + static_cast<int64_t>(std::llround(last.t_s * 1e9));
+}
+
 int64_t ConstantSpeedMotion::sim_time_ns(int64_t wall_ns) const {
   return epoch_ns + static_cast<int64_t>(std::llround(static_cast<double>(wall_ns - epoch_ns) * time_scale));
 }

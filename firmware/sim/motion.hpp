@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace tg::sim {
@@ -38,6 +39,10 @@ struct ConstantSpeedMotion {
   double velocity_at(int64_t t_ns) const;      // signed, m/s
   double acceleration_at(int64_t t_ns) const;  // signed, m/s^2
   int direction_at(int64_t t_ns) const;        // +1, -1, or 0 at standstill (below 0.01 m/s)
+  // The time from which the train stands still for good (a profile that ends at rest, or a constant
+  // speed of zero); none while it will move again. A run that waits for the train to leave the tunnel
+  // stops here instead of waiting for ever.
+  std::optional<int64_t> rests_from_ns() const;
   // Pose of the vehicle frame in the track frame (x = chainage); on a curve, Alignment maps it on.
   Eigen::Isometry3d world_from_vehicle(int64_t t_ns) const {
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "common/process.hpp"
@@ -93,7 +94,7 @@ int run_study(int argc, char** argv) {
   app.add_option("--scenario", scenario_path, "scenario file")->required();
   app.add_option("--host", host_path, "host configuration (default: the demo's)");
   test::add_heads_option(app, head_ids);
-  app.add_option("--duration-s", duration_s, "simulated seconds (default: until the train leaves the tunnel)");
+  app.add_option("--duration-s", duration_s, "simulated seconds (default: until the train leaves the tunnel, or 5 s after it comes to rest for good)");
   app.add_option("--seed", seed, "added to every LiDAR's noise seed (another draw of the same world)");
   app.add_option("--json", json_path, "write the score as JSON");
   app.add_option("--decision-log", decision_log_path, "write the decision log (JSON lines)");
@@ -154,10 +155,26 @@ int run_study(int argc, char** argv) {
   int64_t over_budget = 0;
   uint16_t sequence = 0;
   std::array<int32_t, 4> reported{};
+  // A train that comes to rest for good never leaves the tunnel: without --duration-s the run looks at
+  // it standing for this long and stops.
+  constexpr int64_t kRestLook_ns = 5'000'000'000;
+  const std::optional<int64_t> rests_from_ns = motion.rests_from_ns();
+  bool interrupted = false;  // the score is then of the part that ran, and the exit status says so
   for (int64_t n = 0;; ++n) {
     const int64_t start_ns = lidars.front()->frame_start_ns(n);
     const int64_t end_ns = start_ns + 100'000'000;
     if (duration_s > 0 && end_ns > motion.epoch_ns + static_cast<int64_t>(duration_s * 1e9)) break;
+    const double t_s = static_cast<double>(end_ns - motion.epoch_ns) * 1e-9;
+    if (process::stop_requested()) {
+      std::fprintf(stderr, "tg-risk-study: interrupted at %.1f s simulated; scoring the run so far\n", t_s);
+      interrupted = true;
+      break;
+    }
+    if (duration_s <= 0 && rests_from_ns && end_ns > *rests_from_ns + kRestLook_ns) {
+      std::fprintf(stderr, "tg-risk-study: the train stands still for good from %.1f s simulated; scored up to %.1f s (--duration-s to look longer)\n",
+                   static_cast<double>(*rests_from_ns - motion.epoch_ns) * 1e-9, t_s);
+      break;
+    }
     // The train leaves the tunnel: forward, once the zone would reach beyond its far end; in reverse,
     // once past its start (a reverse run may start within 25 m of the far end).
     const double s_now = motion.chainage_at(end_ns);
@@ -244,7 +261,7 @@ int run_study(int argc, char** argv) {
     }
     if (!quiet && n % 50 == 0) {
       std::fprintf(stderr, "t %5.1f s  chainage %7.2f  map %6d  zone %6ld  candidates %4ld  obstacles %3zu  cycle %6.1f ms  retraction %d %d %d %d  %s\n",
-                   static_cast<double>(end_ns - motion.epoch_ns) * 1e-9, s_now, out.map_points, static_cast<long>(out.sweep.watched),
+                   t_s, s_now, out.map_points, static_cast<long>(out.sweep.watched),
                    static_cast<long>(out.candidate_points), out.obstacles.size(), process_ms, out.command.retraction_mm[0],
                    out.command.retraction_mm[1], out.command.retraction_mm[2], out.command.retraction_mm[3], out.problem.c_str());
     }
@@ -276,7 +293,7 @@ int run_study(int argc, char** argv) {
   if (!reports_path.empty()) write_reports(reports_path, run, truth, world.alignment(), motion);
   std::fprintf(stderr, "%ld frames; pipeline cycles: longest %.1f ms, %ld over %.0f ms\n", static_cast<long>(frames), longest_ms,
                static_cast<long>(over_budget), kCycleBudget_ms);
-  return 0;
+  return interrupted ? process::kExitFailure : process::kExitOk;
 }
 
 int main(int argc, char** argv) { return tg::process::run("tg-risk-study", argc, argv, run_study); }

@@ -35,6 +35,24 @@ TEST(Motion, AProfileAcceleratesCruisesStopsAndReverses) {
   EXPECT_EQ(m.acceleration_at(m.epoch_ns + 40 * kS), 0.0);
 }
 
+TEST(Motion, ATrainRestsForGoodOnlyWhenItsProfileEndsAtStandstill) {
+  // Reversing on for ever: it never rests, though it stands still 2 s on the way.
+  EXPECT_FALSE(accelerate_cruise_stop_reverse().rests_from_ns());
+  ConstantSpeedMotion m;
+  m.epoch_ns = 100 * kS;
+  m.speed_m_s = 0;
+  m.set_profile({{2.0, 0.5, 10.0}, {0.0, 1.0, 0.0}});
+  ASSERT_TRUE(m.rests_from_ns());
+  EXPECT_EQ(*m.rests_from_ns(), m.epoch_ns + 16 * kS);  // 4 s up, 10 s at 2 m/s, 2 s braking
+  EXPECT_EQ(m.direction_at(*m.rests_from_ns() + 1000 * kS), 0);
+  ConstantSpeedMotion parked;  // a constant speed of zero rests from the start
+  parked.epoch_ns = 5 * kS;
+  parked.speed_m_s = 0;
+  EXPECT_EQ(parked.rests_from_ns(), std::optional<int64_t>(5 * kS));
+  parked.speed_m_s = 1.389;
+  EXPECT_FALSE(parked.rests_from_ns());
+}
+
 TEST(Motion, TimeScaleMapsWallClockToSimulatedTimeBothWays) {
   ConstantSpeedMotion m;
   m.epoch_ns = 1'700'000'000 * kS;
