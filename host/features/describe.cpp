@@ -133,19 +133,27 @@ Eigen::Vector2d towards_envelope(const envelope::SweptEnvelope& env, const Eigen
   return g.norm() > 1e-9 ? Eigen::Vector2d(g.normalized()) : Eigen::Vector2d::Zero();
 }
 
-// The lining itself (not proud of the local lining model) reaching into the envelope; see classify().
-bool lining_patch(bool intrusion_only, double proud_median_m, int actuator, const FeatureConfig& c) {
-  return intrusion_only && proud_median_m < c.lining_like_m && actuator != 0;
+// The lining itself reaching into the envelope; see classify(). Not proud of the local lining model,
+// or carried inside the margin only by the lining's noise (noise_only: every seed is lining_noise,
+// the spatial filter's mark for points out of a lining beyond the margin by less than a band seed
+// must). The second: a transition 42 mm from an antenna, its surface's 1 cm noise putting a scatter of
+// its points inside the 30 mm margin about 20 mm out of its model, was reported in hundreds of
+// fragments a cycle, each alone a bolt or, long along the track, a cable (16 % of its reports carried
+// its class). Every seed, not most: a bolt's blends with the lining near its foot are like the
+// lining's noise, and so are most of a cable's points when it lies near the margin (with "most" a
+// cable's reports kept their class 52 % of the time, against 87 %).
+bool lining_patch(bool intrusion_only, double proud_median_m, bool noise_only, int actuator, const FeatureConfig& c) {
+  return intrusion_only && (proud_median_m < c.lining_like_m || noise_only) && actuator != 0;
 }
 
 int8_t classify(const Obstacle& o, double along_m, double across_m, double slope, double proud_median_m,
-                bool intrusion_only, const FeatureConfig& c) {
-  // The lining itself (not proud of the local lining model) reaching into the envelope, however little
-  // of it a cluster holds: far ahead a change of cross-section is seen as a scatter of small patches.
+                bool intrusion_only, bool noise_only, const FeatureConfig& c) {
+  // The lining itself (lining_patch) reaching into the envelope, however little of it a cluster holds:
+  // far ahead a change of cross-section is seen as a scatter of small patches.
   // Not beside the arm's mast (actuator 0): the lining is a metre and more from it, no change of
   // cross-section comes that near without meeting the antennas first, and the filter's "lining" there
   // is whatever is there (the anchor's wires were reported as cross-section changes).
-  if (lining_patch(intrusion_only, proud_median_m, o.actuator, c)) return tg::obstacle::CLASS_CROSS_SECTION_CHANGE;
+  if (lining_patch(intrusion_only, proud_median_m, noise_only, o.actuator, c)) return tg::obstacle::CLASS_CROSS_SECTION_CHANGE;
   if (along_m >= c.long_m && along_m >= c.elongation * across_m) {
     const bool rises = std::abs(slope) > c.slope;
     // Long along the track and leaving the lining: an anchor's wires, however many side by side (no
@@ -208,6 +216,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   double sum_s = 0, sum_s2 = 0, sum_h = 0, sum_sh = 0;
   int dir_sum = 0;
   size_t lining_absent = 0;  // points beside faces looking away from the lining
+  size_t seeds = 0, noise_seeds = 0;  // its seeds, and those only the lining's noise carried inside the margin
   std::array<int, 4> per_actuator{};
   std::vector<std::pair<float, Eigen::Vector2f>> section;  // (clearance, y z)
   for (size_t k = 0; k < members.size(); ++k) {
@@ -230,7 +239,11 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     proud.push_back(cand.proud_m);
     if (cand.seed) seed_proud.push_back(cand.proud_m);
     sigma.push_back(cand.lining_sigma_m);
-    if (cand.seed) intrusion_only = intrusion_only && cand.intrusion;
+    if (cand.seed) {
+      intrusion_only = intrusion_only && cand.intrusion;
+      ++seeds;
+      noise_seeds += cand.lining_noise;
+    }
     s_lo = std::min(s_lo, static_cast<double>(z.s_m));
     s_hi = std::max(s_hi, static_cast<double>(z.s_m));
     ahead = std::min(ahead, static_cast<double>(z.ahead_m));
@@ -292,7 +305,10 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   const bool lining_modelled = 2 * lining_absent < members.size();
   const bool on_lining = (!intrusion_only || proud_median >= cfg.lining_like_m) && lining_modelled;
   VolumeEstimate shape;
-  if (lining_patch(intrusion_only, proud_median, o.actuator, cfg)) {
+  const bool noise_only = seeds > 0 && noise_seeds == seeds;
+  const bool patch = lining_patch(intrusion_only, proud_median, noise_only, o.actuator, cfg);
+  o.noise_only = patch && noise_only;
+  if (patch) {
     // A patch of the lining itself (a change of cross-section) has no volume of its own: the PCA box,
     // as the reference system reports it, and that box's volume. The refined fit and the volume
     // estimate are for objects; at a change of cross-section, 150-300 patches a cycle, they were half
@@ -309,7 +325,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   const double along = s_hi - s_lo;
   const double across = o.box.extent_m[1];
   const double slope = slope_of(n, sum_s, sum_s2, sum_h, sum_sh);
-  o.obstacle_class = classify(o, along, across, slope, proud_median, intrusion_only, cfg);
+  o.obstacle_class = classify(o, along, across, slope, proud_median, intrusion_only, noise_only, cfg);
   // A compact object stands on the lining beside the antennas; beside the arm's mast (actuator 0,
   // a metre and more from the lining) the "lining" of the filter's cells is whatever surface is
   // there, often the anchor's wires themselves, and moving a fragment of them "half its height off
@@ -468,10 +484,18 @@ void classify_frames(std::vector<Obstacle>& obs) {
 void classify_chains(std::vector<Obstacle>& obs, const FeatureConfig& cfg) {
   if (obs.size() < 2) return;
   if (cfg.chain_gap_m > 0) {
+    // Patches of only the lining's noise (noise_only) join chains too, as links between other
+    // fragments, never between themselves, and only the other members' span makes a chain long enough
+    // for a wire: a 50 mm cable fills the filter's cells along it, becomes their "lining", and its own
+    // noise inside the margin is then "the lining's". Far ahead such patches bridge the gaps between
+    // its other fragments; without them the cable fell apart into pieces too short to chain (its
+    // share of reports with its class 91 -> 65 %). Linked among themselves, a transition's scatter of
+    // hundreds of them joined a bolt on it to patches metres away: a "cable".
     auto thin = [&](const Obstacle& o) {
-      return o.obstacle_class != tg::obstacle::CLASS_CROSS_SECTION_CHANGE && o.box.extent_m[1] <= cfg.thin_m;
+      return (o.obstacle_class != tg::obstacle::CLASS_CROSS_SECTION_CHANGE || o.noise_only) && o.box.extent_m[1] <= cfg.thin_m;
     };
     const auto group = group_of(obs, thin, [&](const Obstacle& a, const Obstacle& b) {
+      if (a.noise_only && b.noise_only) return false;
       const double gap = gap_along_m(a, b);
       const double offset = std::hypot(a.lateral_m - b.lateral_m, a.vertical_m - b.vertical_m);
       return gap <= cfg.chain_gap_m &&
@@ -482,7 +506,8 @@ void classify_chains(std::vector<Obstacle>& obs, const FeatureConfig& cfg) {
     // and the chain's course across the section tells instead.
     struct Chain {
       int members = 0, beside_mast = 0;
-      double lo = INFINITY, hi = -INFINITY, s = 0, s2 = 0, h = 0, sh = 0, y = 0, sy = 0, z = 0, sz = 0;
+      double lo = INFINITY, hi = -INFINITY;  // the span along the track of its members other than noise patches
+      double s = 0, s2 = 0, h = 0, sh = 0, y = 0, sy = 0, z = 0, sz = 0;
     };
     std::vector<Chain> chain(obs.size());
     for (size_t k = 0; k < obs.size(); ++k) {
@@ -491,8 +516,10 @@ void classify_chains(std::vector<Obstacle>& obs, const FeatureConfig& cfg) {
       Chain& c = chain[group[k]];
       ++c.members;
       c.beside_mast += o.actuator == 0;
-      c.lo = std::min(c.lo, o.chainage_near_m);
-      c.hi = std::max(c.hi, o.chainage_far_m);
+      if (!o.noise_only) {
+        c.lo = std::min(c.lo, o.chainage_near_m);
+        c.hi = std::max(c.hi, o.chainage_far_m);
+      }
       c.s += o.chainage_m;
       c.s2 += o.chainage_m * o.chainage_m;
       c.h += o.height_m;

@@ -16,6 +16,7 @@ struct Obstacle {
   int8_t direction = 1;                // +1 ahead of end A, -1 ahead of end B
   int actuator = -1;                   // nearest actuator (arm_state index)
   int points = 0;
+  bool noise_only = false;             // every seed only the lining's noise inside the margin: a lining patch by that alone (classify_chains)
   Eigen::Vector3d centroid_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d min_m = Eigen::Vector3d::Zero();   // axis-aligned bounds in the vehicle frame
   Eigen::Vector3d max_m = Eigen::Vector3d::Zero();

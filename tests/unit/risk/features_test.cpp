@@ -222,7 +222,8 @@ TEST(Position, WideBracketIsReportedAtItsMiddleAlongTheTrackNotAtItsFace) {
 
 // The generated message's constants are declared, not defined: copies, for EXPECT_EQ's references.
 constexpr int8_t kRaised = tg::obstacle::CLASS_RAISED_OBJECT, kCable = tg::obstacle::CLASS_CABLE,
-                 kAnchor = tg::obstacle::CLASS_ANCHOR_SECTION, kFrame = tg::obstacle::CLASS_CATENARY_FRAME;
+                 kAnchor = tg::obstacle::CLASS_ANCHOR_SECTION, kFrame = tg::obstacle::CLASS_CATENARY_FRAME,
+                 kLining = tg::obstacle::CLASS_CROSS_SECTION_CHANGE;
 
 // A fragment as describe() gives it: class from its own geometry (a raised object), its span along the
 // track, its place in the cross-section, its width across and its height out of the lining.
@@ -344,6 +345,43 @@ TEST(Class, WiresSideBySideRisingFromTheLiningAreAnAnchorSectionLevelOnesAreNot)
       EXPECT_NE(obs[0].obstacle_class, kAnchor);
     }
   }
+}
+
+TEST(Class, TheLiningsNoiseInsideTheMarginIsTheLiningAndABoltOnItIsABolt) {
+  // Antenna 2 raised by 55 mm (a section narrowed by 55 mm: a transition's surface 45-50 mm from it,
+  // beyond the 30 mm margin). The lining's range noise carries a scatter of its points inside the
+  // margin, 15-25 mm out of its model: a cluster of only such points is the lining itself, a change of
+  // cross-section, however it is shaped (in a generated run such scatters were hundreds of fragments a
+  // cycle, bolts or, long along the track, cables). A 20 mm bolt 80 mm out of that lining, 6 m ahead,
+  // stands out of it by more than the noise: a raised object, though most of its returns, blended with
+  // the lining near its foot, are like the lining's noise.
+  auto env_cfg = risk_test::demo_envelope();
+  for (auto& v : env_cfg.actuators[2].contour_m) v += Eigen::Vector2d(0.3906, 0.9205) * 0.055;
+  const envelope::SweptEnvelope env(env_cfg);
+  const double lining_z = 7.891, x0 = 6.75;
+  int patches = 0, lining = 0;
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    risk_test::SceneConfig scene;
+    scene.seed = seed;
+    scene.boxes.push_back({{x0, -0.01, lining_z - 0.08}, {x0 + 0.02, 0.01, lining_z + 0.02}});
+    pipeline::DetectionWorkspace ws;
+    const auto d = pipeline::detect_obstacles(risk_test::make_dense_map(scene), env, {1, 0.0}, 100.0, pipeline::DetectionConfig{}, ws);
+    // The bolt: the largest cluster at its place (beside it the lining's noise makes patches too).
+    const Obstacle* bolt = nullptr;
+    for (const auto& o : d.obstacles)
+      if (o.actuator == 2 && std::abs(o.chainage_m - (100 + x0 + 0.01)) < 0.1 && std::abs(o.lateral_m) < 0.05 && (!bolt || o.points > bolt->points)) bolt = &o;
+    ASSERT_TRUE(bolt) << "seed " << seed;
+    EXPECT_EQ(bolt->obstacle_class, kRaised) << "seed " << seed << ": the bolt, " << bolt->points << " points";
+    for (const auto& o : d.obstacles) {
+      if (o.actuator != 2 || &o == bolt) continue;
+      ++patches;
+      lining += o.obstacle_class == kLining;
+    }
+  }
+  // Not every patch: far ahead, where the lining's model is the fallback, a few of its points stand out
+  // of it by more than the noise (a patch of them was a raised object before this rule as well).
+  ASSERT_GT(patches, 40) << "the lining's noise reaches inside the margin";
+  EXPECT_GE(lining, 0.9 * patches) << lining << " of " << patches << " patches of the lining's noise are the lining";
 }
 
 TEST(Shadow, BlendedReturnsBeyondABoltJoinItAndEverythingElseStaysAsItWas) {
