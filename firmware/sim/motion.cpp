@@ -4,6 +4,12 @@
 #include <cmath>
 
 namespace tg::sim {
+namespace {
+
+// Below this speed the train stands still (direction_at, rests_from_ns).
+constexpr double kStill_m_s = 0.01;
+
+}  // namespace
 
 void ConstantSpeedMotion::set_profile(std::vector<SpeedStep> steps) {
   steps_ = std::move(steps);
@@ -66,12 +72,11 @@ double ConstantSpeedMotion::acceleration_at(int64_t t_ns) const {
 
 int ConstantSpeedMotion::direction_at(int64_t t_ns) const {
   const double v = velocity_at(t_ns);
-  return std::abs(v) < 0.01 ? 0 : (v > 0 ? 1 : -1);
+  return std::abs(v) < kStill_m_s ? 0 : (v > 0 ? 1 : -1);
 }
 
 std::optional<int64_t> ConstantSpeedMotion::rests_from_ns() const {
-  // The last knot's speed is kept for ever; the same standstill threshold as direction_at.
-  constexpr double kStill_m_s = 0.01;
+  // The last knot's speed is kept for ever.
   if (!knots_) return speed_m_s < kStill_m_s ? std::optional<int64_t>(epoch_ns) : std::nullopt;
   const Knot& last = knots_->back();
   if (std::abs(last.v_m_s) >= kStill_m_s) return std::nullopt;

@@ -142,18 +142,18 @@ Eigen::Vector2d towards_envelope(const envelope::SweptEnvelope& env, const Eigen
 // its class). Every seed, not most: a bolt's blends with the lining near its foot are like the
 // lining's noise, and so are most of a cable's points when it lies near the margin (with "most" a
 // cable's reports kept their class 52 % of the time, against 87 %).
+// Not beside the arm's mast (actuator 0): the lining is a metre and more from it, no change of
+// cross-section comes that near without meeting the antennas first, and the filter's "lining" there
+// is whatever is there (the anchor's wires were reported as cross-section changes).
 bool lining_patch(bool intrusion_only, double proud_median_m, bool noise_only, int actuator, const FeatureConfig& c) {
   return intrusion_only && (proud_median_m < c.lining_like_m || noise_only) && actuator != 0;
 }
 
-int8_t classify(const Obstacle& o, double along_m, double across_m, double slope, double proud_median_m,
-                bool intrusion_only, bool noise_only, const FeatureConfig& c) {
-  // The lining itself (lining_patch) reaching into the envelope, however little of it a cluster holds:
-  // far ahead a change of cross-section is seen as a scatter of small patches.
-  // Not beside the arm's mast (actuator 0): the lining is a metre and more from it, no change of
-  // cross-section comes that near without meeting the antennas first, and the filter's "lining" there
-  // is whatever is there (the anchor's wires were reported as cross-section changes).
-  if (lining_patch(intrusion_only, proud_median_m, noise_only, o.actuator, c)) return tg::obstacle::CLASS_CROSS_SECTION_CHANGE;
+// patch: lining_patch() of the cluster.
+int8_t classify(const Obstacle& o, double along_m, double across_m, double slope, bool patch, const FeatureConfig& c) {
+  // The lining itself reaching into the envelope, however little of it a cluster holds: far ahead a
+  // change of cross-section is seen as a scatter of small patches.
+  if (patch) return tg::obstacle::CLASS_CROSS_SECTION_CHANGE;
   if (along_m >= c.long_m && along_m >= c.elongation * across_m) {
     const bool rises = std::abs(slope) > c.slope;
     // Long along the track and leaving the lining: an anchor's wires, however many side by side (no
@@ -325,7 +325,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   const double along = s_hi - s_lo;
   const double across = o.box.extent_m[1];
   const double slope = slope_of(n, sum_s, sum_s2, sum_h, sum_sh);
-  o.obstacle_class = classify(o, along, across, slope, proud_median, intrusion_only, noise_only, cfg);
+  o.obstacle_class = classify(o, along, across, slope, patch, cfg);
   // A compact object stands on the lining beside the antennas; beside the arm's mast (actuator 0,
   // a metre and more from the lining) the "lining" of the filter's cells is whatever surface is
   // there, often the anchor's wires themselves, and moving a fragment of them "half its height off
