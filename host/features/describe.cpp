@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <unordered_set>
 
@@ -133,7 +134,8 @@ Eigen::Vector2d towards_envelope(const envelope::SweptEnvelope& env, const Eigen
   return g.norm() > 1e-9 ? Eigen::Vector2d(g.normalized()) : Eigen::Vector2d::Zero();
 }
 
-// The lining itself reaching into the envelope; see classify(). Not proud of the local lining model,
+// The lining itself reaching into the envelope; see classify(). intruding: its seeds inside the
+// margin (all but lining_intrusion_share of them). Not proud of the local lining model,
 // or carried inside the margin only by the lining's noise (noise_only: every seed is lining_noise,
 // the spatial filter's mark for points out of a lining beyond the margin by less than a band seed
 // must). The second: a transition 42 mm from an antenna, its surface's 1 cm noise putting a scatter of
@@ -145,8 +147,8 @@ Eigen::Vector2d towards_envelope(const envelope::SweptEnvelope& env, const Eigen
 // Not beside the arm's mast (actuator 0): the lining is a metre and more from it, no change of
 // cross-section comes that near without meeting the antennas first, and the filter's "lining" there
 // is whatever is there (the anchor's wires were reported as cross-section changes).
-bool lining_patch(bool intrusion_only, double proud_median_m, bool noise_only, int actuator, const FeatureConfig& c) {
-  return intrusion_only && (proud_median_m < c.lining_like_m || noise_only) && actuator != 0;
+bool lining_patch(bool intruding, double proud_median_m, bool noise_only, int actuator, const FeatureConfig& c) {
+  return intruding && (proud_median_m < c.lining_like_m || noise_only) && actuator != 0;
 }
 
 // patch: lining_patch() of the cluster.
@@ -177,11 +179,13 @@ FeatureConfig parse_feature_config(config::Node& n) {
   c.slope = n.number("slope", {0, 10, "m/m"}, c.slope);
   c.compact_max_m = n.number("compact_max_m", {0.01, 10, "m"}, c.compact_max_m);
   c.lining_like_m = n.number("lining_like_m", {0, 0.5, "m"}, c.lining_like_m);
+  c.lining_intrusion_share = n.number("lining_intrusion_share", {0.5, 1}, c.lining_intrusion_share);
   c.flat_spread = n.number("flat_spread", {0, 10}, c.flat_spread);
   c.front_quantile = n.number("front_quantile", {0, 0.5}, c.front_quantile);
   c.shadow_reach_m = n.number("shadow_reach_m", {0, 2, "m"}, c.shadow_reach_m);
   c.stray_points = static_cast<int>(n.integer("stray_points", {0, 100}, c.stray_points));
   c.stray_reach_m = n.number("stray_reach_m", {0, 2, "m"}, c.stray_reach_m);
+  c.patch_gap_m = n.number("patch_gap_m", {0, 5, "m"}, c.patch_gap_m);
   c.chain_gap_m = n.number("chain_gap_m", {0, 5, "m"}, c.chain_gap_m);
   c.chain_offset_m = n.number("chain_offset_m", {0, 0.5, "m"}, c.chain_offset_m);
   c.chain_turn = n.number("chain_turn", {0, 2, "m/m"}, c.chain_turn);
@@ -211,12 +215,12 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   ahead_of.clear();
   double s_lo = INFINITY, s_hi = -INFINITY, ahead = INFINITY;
   double sy = 0, sz = 0, ss = 0;
-  bool intrusion_only = true;
   // Least-squares slope of the height above the lining along the track (anchor wires rise).
   double sum_s = 0, sum_s2 = 0, sum_h = 0, sum_sh = 0;
   int dir_sum = 0;
   size_t lining_absent = 0;  // points beside faces looking away from the lining
   size_t seeds = 0, noise_seeds = 0;  // its seeds, and those only the lining's noise carried inside the margin
+  size_t intrusion_seeds = 0;         // ... and those inside the margin
   std::array<int, 4> per_actuator{};
   std::vector<std::pair<float, Eigen::Vector2f>> section;  // (clearance, y z)
   for (size_t k = 0; k < members.size(); ++k) {
@@ -240,7 +244,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     if (cand.seed) seed_proud.push_back(cand.proud_m);
     sigma.push_back(cand.lining_sigma_m);
     if (cand.seed) {
-      intrusion_only = intrusion_only && cand.intrusion;
+      intrusion_seeds += cand.intrusion;
       ++seeds;
       noise_seeds += cand.lining_noise;
     }
@@ -301,12 +305,17 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   const double heading = ctx.curvature_per_m * (ss / n);
   const Eigen::Vector3d normal = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(0, n_yz.x(), n_yz.y());
   const double proud_median = median(seed_proud.empty() ? proud : seed_proud);
+  // Inside the margin but for a few seeds in a thousand: a deep transition's surface over a whole
+  // antenna's width near the arm, 28,000 points, had 16 seeds in the band (the lining's roughness and
+  // joints at its edges) and was reported as a catenary frame or an anchor section, in 85 % of its
+  // points, through the features' costly fits (cycles up to 1.6 s).
+  const bool intruding = static_cast<double>(intrusion_seeds) >= cfg.lining_intrusion_share * static_cast<double>(seeds);
   // Most of it beside faces that look at the lining: its height and shape are measured from a lining.
   const bool lining_modelled = 2 * lining_absent < members.size();
-  const bool on_lining = (!intrusion_only || proud_median >= cfg.lining_like_m) && lining_modelled;
+  const bool on_lining = (!intruding || proud_median >= cfg.lining_like_m) && lining_modelled;
   VolumeEstimate shape;
   const bool noise_only = seeds > 0 && noise_seeds == seeds;
-  const bool patch = lining_patch(intrusion_only, proud_median, noise_only, o.actuator, cfg);
+  const bool patch = lining_patch(intruding, proud_median, noise_only, o.actuator, cfg);
   o.noise_only = patch && noise_only;
   if (patch) {
     // A patch of the lining itself (a change of cross-section) has no volume of its own: the PCA box,
@@ -649,6 +658,50 @@ void absorb_blend_shadows(std::vector<Obstacle>& obs, double reach_m) {
       absorb(p, s);
       gone[si] = true;
     }
+  }
+  remove_gone(obs, gone);
+}
+
+void merge_lining_patches(std::vector<Obstacle>& obs, const FeatureConfig& cfg) {
+  const double gap_m = cfg.patch_gap_m;
+  if (gap_m <= 0 || obs.size() < 2) return;
+  auto patch = [](const Obstacle& o) { return o.obstacle_class == tg::obstacle::CLASS_CROSS_SECTION_CHANGE; };
+  const auto group = group_of(obs, patch, [&](const Obstacle& a, const Obstacle& b) {
+    return a.actuator == b.actuator && gap_along_m(a, b) <= gap_m;
+  });
+  // Each change's patches, nearest the envelope first (then nearest ahead): the first takes the others.
+  std::vector<size_t> order;
+  for (size_t k = 0; k < obs.size(); ++k)
+    if (patch(obs[k])) order.push_back(k);
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    if (obs[a].clearance_m != obs[b].clearance_m) return obs[a].clearance_m < obs[b].clearance_m;
+    return obs[a].distance_ahead_m < obs[b].distance_ahead_m;
+  });
+  constexpr size_t kNone = std::numeric_limits<size_t>::max();
+  std::vector<size_t> taker(obs.size(), kNone);
+  std::vector<bool> gone(obs.size(), false);
+  // Per change (by its taker): the patches' clearances at the working position and at the arm's pose.
+  std::vector<std::vector<double>> clearance(obs.size()), clearance_now(obs.size());
+  for (size_t k : order) {
+    size_t& t = taker[group[k]];
+    if (t == kNone) t = k;
+    clearance[t].push_back(obs[k].clearance_m);
+    clearance_now[t].push_back(obs[k].clearance_now_m);
+    if (t == k) continue;
+    absorb(obs[t], obs[k]);
+    gone[k] = true;
+  }
+  std::vector<Eigen::Vector2f> profile;
+  for (size_t k = 0; k < obs.size(); ++k) {
+    if (clearance[k].size() < 2) continue;
+    // One surface seen in many small patches, each clearance a low quantile of a few points: the
+    // least of hundreds of them is the noise's extreme (26 mm nearer than the lining in the unit test).
+    // The same low quantile over the patches, without a rank: of a few patches, the nearest.
+    obs[k].clearance_m = low_quantile(clearance[k], cfg.clearance_quantile, 0);
+    obs[k].clearance_now_m = low_quantile(clearance_now[k], cfg.clearance_quantile, 0);
+    profile.clear();
+    cover_section(obs[k].profile_yz_m, profile);
+    obs[k].profile_yz_m.swap(profile);
   }
   remove_gone(obs, gone);
 }

@@ -39,12 +39,14 @@ struct FeatureConfig {
   double thin_m = 0.08;               // ... and at most this wide across
   double slope = 0.03;                // anchor wires leave the lining at more than this (m per m)
   double compact_max_m = 0.25;        // raised objects are no larger than this
-  double lining_like_m = 0.015;       // a cluster whose median stands less than this out of the lining is the lining
+  double lining_like_m = 0.015;       // a cluster whose median stands less than this out of the lining is the lining ...
+  double lining_intrusion_share = 0.99;  // ... when at least this share of its seeds lie inside the margin (1: every seed)
   double flat_spread = 1.5;           // clearances spread (robust sigma) within this many noise sigmas: one surface
   double front_quantile = 0.1;        // a compact object's face: this quantile of its points' distance ahead (describe.cpp)
   double shadow_reach_m = 0.4;        // blended returns beyond a raised object are its own up to this far (absorb_blend_shadows)
   int stray_points = 5;               // a cluster of at most this many points ... (absorb_strays)
   double stray_reach_m = 0.5;         // ... this near a wire or a frame, within its span, is a part of it (0: never)
+  double patch_gap_m = 0.6;           // patches of the lining this near along the track are one change of cross-section (merge_lining_patches; 0: never)
   double chain_gap_m = 0.6;           // fragments of one cable: at most this far apart along the track (classify_chains) ...
   double chain_offset_m = 0.04;       // ... and this near in the cross-section ...
   double chain_turn = 0.25;           // ... plus this much per metre of gap (an anchor wire rises)
@@ -105,6 +107,21 @@ void absorb_blend_shadows(std::vector<Obstacle>& obstacles, double shadow_reach_
 // obstacle, as a shadow is: its points, profile and span go to it, so the decision plans against
 // every point it had before. In place, order kept.
 void absorb_strays(std::vector<Obstacle>& obstacles, int stray_points, double stray_reach_m);
+
+// A change of cross-section near the margin is seen as a scatter of patches of the lining, each a
+// cluster of its own: on a generated run (seed 505) a transition 25 mm inside the margin was 750
+// obstacles a cycle, the decision planned a retraction for hundreds of distinct sets of them, and a
+// cycle took 2.6 s instead of 0.1 (the host's commands went stale); the operator saw 750 boxes for one
+// change. So the patches (class cross-section change, classify_chains has run) of one direction and
+// actuator whose spans along the track come within patch_gap_m of one another (joined pairwise, a
+// chain of them) are one change: they join the one nearest the envelope (then the nearest ahead),
+// which keeps its position and size and takes their points, profile, span and nearest distance ahead,
+// so the decision plans against every point it had before. Its profile is then one point per
+// kProfileCell_m square (cover_section), the patches' own in order of their clearance, nearest first.
+// Its clearances (at the working position, at the arm's pose) are the clearance_quantile of the
+// patches' own (of fewer than 1 / clearance_quantile patches, the least): the least of hundreds of
+// patches of one surface is its noise's extreme. In place, order kept (patch_gap_m 0: never).
+void merge_lining_patches(std::vector<Obstacle>& obstacles, const FeatureConfig& config);
 
 // A retracted arm is nearest what the working zone does not watch. A catenary frame's upper part
 // lies near the working envelope (an obstacle); its lower tubes lie in the retraction corridors (the

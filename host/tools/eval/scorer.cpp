@@ -357,6 +357,9 @@ Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cf
                         n == 0 ? "n/a" : yes_no(k == n && h.width_arc_m >= 5.0 - 0.05)});
   }
   std::vector<double> pos_all, vol_all, clr_all, clr_now_all, cls_all;
+  // The same by the reports' points: a share that does not change with how the system groups what it
+  // saw (a change of cross-section as hundreds of patches a cycle, or as one obstacle of all of them).
+  double cls_points = 0, cls_points_right = 0;
   for (const auto& [id, ms] : matched) {
     auto sc = scores.find(id);
     if (sc == scores.end()) continue;
@@ -373,6 +376,8 @@ Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cf
         if (t.volume_m3 > 0) vol_all.push_back((m.report->volume_cm3 * 1e-6 - t.volume_m3) / t.volume_m3);
       }
       cls_all.push_back(m.report->obstacle_class == t.obstacle_class ? 1.0 : 0.0);
+      cls_points += m.report->points;
+      if (m.report->obstacle_class == t.obstacle_class) cls_points_right += m.report->points;
     }
   }
   out.rows.push_back({"position error <= 5 cm",
@@ -442,7 +447,9 @@ Score score(const TruthRecord& truth, const SystemRun& run, const EvalConfig& cf
     out.rows.push_back({"0.5 cm objects detected (reference result)", count(k, n) + " objects <= 6 mm wide detected", n == 0 ? "n/a" : yes_no(k == n)});
   }
   out.rows.push_back({"obstacle class (feature extraction)",
-                      cls_all.empty() ? "no reports" : fmt("%.0f %% of matched reports carry the true class", 100 * mean(cls_all)),
+                      cls_all.empty() ? "no reports"
+                                      : fmt("%.0f %% of matched reports carry the true class", 100 * mean(cls_all)) +
+                                            (cls_points > 0 ? fmt(" (%.0f %% of their points)", 100 * cls_points_right / cls_points) : std::string()),
                       "n/a"});
   return out;
 }

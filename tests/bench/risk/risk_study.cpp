@@ -153,6 +153,8 @@ int run_study(int argc, char** argv) {
   constexpr double kCycleBudget_ms = 100.0;
   double longest_ms = 0;
   int64_t over_budget = 0;
+  // Where the longest cycle was, and what it held: a slow cycle is found by its load, not searched for.
+  std::string longest_at;
   uint16_t sequence = 0;
   std::array<int32_t, 4> reported{};
   // A train that comes to rest for good never leaves the tunnel: without --duration-s the run looks at
@@ -207,9 +209,16 @@ int run_study(int argc, char** argv) {
     const auto process_start = std::chrono::steady_clock::now();
     const pipeline::CycleOutput out = pipe.process(in);
     const double process_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - process_start).count();
-    longest_ms = std::max(longest_ms, process_ms);
-    over_budget += process_ms > kCycleBudget_ms;
     ++frames;
+    char load[200];
+    std::snprintf(load, sizeof load, "t %.1f s, chainage %.2f m: %ld zone points, %ld candidates, %d clusters, %zu obstacles", t_s,
+                  s_now, static_cast<long>(out.sweep.watched), static_cast<long>(out.candidate_points), out.clusters,
+                  out.obstacles.size());
+    if (process_ms > longest_ms) longest_ms = process_ms, longest_at = load;
+    if (process_ms > kCycleBudget_ms) {
+      ++over_budget;
+      if (!quiet) std::fprintf(stderr, "cycle over %.0f ms: %.1f ms at %s\n", kCycleBudget_ms, process_ms, load);
+    }
     if (std::isfinite(probe_chainage) && std::abs(probe_chainage - s_now) < 22) {
       // The same detection again, to look at its intermediate points near the probe.
       static envelope::SweptEnvelope probe_env(host.pipeline.envelope);
@@ -291,8 +300,8 @@ int run_study(int argc, char** argv) {
   }
   if (!json_path.empty()) std::ofstream(json_path) << eval::to_json(score).dump(2) << "\n";
   if (!reports_path.empty()) write_reports(reports_path, run, truth, world.alignment(), motion);
-  std::fprintf(stderr, "%ld frames; pipeline cycles: longest %.1f ms, %ld over %.0f ms\n", static_cast<long>(frames), longest_ms,
-               static_cast<long>(over_budget), kCycleBudget_ms);
+  std::fprintf(stderr, "%ld frames; pipeline cycles: longest %.1f ms (%s), %ld over %.0f ms\n", static_cast<long>(frames), longest_ms,
+               longest_at.c_str(), static_cast<long>(over_budget), kCycleBudget_ms);
   return interrupted ? process::kExitFailure : process::kExitOk;
 }
 

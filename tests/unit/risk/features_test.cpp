@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <set>
 
 #include <tg/obstacle.hpp>
 
@@ -359,13 +360,16 @@ TEST(Class, TheLiningsNoiseInsideTheMarginIsTheLiningAndABoltOnItIsABolt) {
   for (auto& v : env_cfg.actuators[2].contour_m) v += Eigen::Vector2d(0.3906, 0.9205) * 0.055;
   const envelope::SweptEnvelope env(env_cfg);
   const double lining_z = 7.891, x0 = 6.75;
+  // Each patch as classified, before the patches of one change are one (merge_lining_patches).
+  pipeline::DetectionConfig cfg;
+  cfg.features.patch_gap_m = 0;
   int patches = 0, lining = 0;
   for (uint64_t seed = 1; seed <= 4; ++seed) {
     risk_test::SceneConfig scene;
     scene.seed = seed;
     scene.boxes.push_back({{x0, -0.01, lining_z - 0.08}, {x0 + 0.02, 0.01, lining_z + 0.02}});
     pipeline::DetectionWorkspace ws;
-    const auto d = pipeline::detect_obstacles(risk_test::make_dense_map(scene), env, {1, 0.0}, 100.0, pipeline::DetectionConfig{}, ws);
+    const auto d = pipeline::detect_obstacles(risk_test::make_dense_map(scene), env, {1, 0.0}, 100.0, cfg, ws);
     // The bolt: the largest cluster at its place (beside it the lining's noise makes patches too).
     const Obstacle* bolt = nullptr;
     for (const auto& o : d.obstacles)
@@ -382,6 +386,57 @@ TEST(Class, TheLiningsNoiseInsideTheMarginIsTheLiningAndABoltOnItIsABolt) {
   // of it by more than the noise (a patch of them was a raised object before this rule as well).
   ASSERT_GT(patches, 40) << "the lining's noise reaches inside the margin";
   EXPECT_GE(lining, 0.9 * patches) << lining << " of " << patches << " patches of the lining's noise are the lining";
+}
+
+// A deep transition's surface over a whole antenna's width near the arm: thousands of points inside
+// the margin, not proud of the lining, and a few in the band that stand out of it (the lining's
+// roughness and joints at its edges; 16 of 28,000 in a generated run). It is the lining, a change of
+// cross-section; it was a catenary frame or an anchor section while a single seed in the band made
+// it an object. An object it stays when more than a hundredth of its seeds stand out in the band.
+TEST(Class, TheLiningInsideTheMarginIsTheLiningThoughAFewOfItsSeedsStandOutInTheBand) {
+  const envelope::SweptEnvelope env(risk_test::demo_envelope());
+  // 2 m x 0.2 m of lining beside antenna 2, 10 mm from it, 8-10 m ahead: 2000 points.
+  std::vector<densify::DensePoint> map;
+  std::vector<envelope::ZonePoint> zone;
+  for (int i = 0; i < 100; ++i) {
+    for (int j = 0; j < 20; ++j) {
+      const float x = 8.0f + 0.02f * static_cast<float>(i), y = -0.1f + 0.01f * static_cast<float>(j), z = 7.80f;
+      densify::DensePoint d{};
+      d.xyz_m = Eigen::Vector3f(x, y, z);
+      map.push_back(d);
+      envelope::ZonePoint q{};
+      q.index = static_cast<uint32_t>(map.size() - 1);
+      q.direction = 1;
+      q.contour = 2;
+      q.s_m = x;
+      q.ahead_m = x - 0.75f;
+      q.y_m = y;
+      q.z_m = z;
+      q.clearance_m = 0.010f;
+      zone.push_back(q);
+    }
+  }
+  auto classify_with = [&](int in_band, double share) {
+    std::vector<cluster::Candidate> cand;
+    cluster::Clusters clusters;
+    clusters.members.emplace_back();
+    for (uint32_t k = 0; k < zone.size(); ++k) {
+      // The band's seeds spread along the patch's edge; the others a millimetre or two off the lining.
+      const bool band = static_cast<int>(k / 20) < in_band && k % 20 == 0;
+      cand.push_back({k, true, !band, false, false, 2, band ? 0.035f : 0.010f, 0.010f,
+                      band ? 0.025f : 0.001f * static_cast<float>(k % 3), 0.008f});
+      clusters.members[0].push_back(k);
+    }
+    const features::Context ctx{map, zone, cand, &env, 100.0, 0.0};
+    FeatureConfig cfg;
+    cfg.lining_intrusion_share = share;
+    const auto obs = describe(clusters, ctx, cfg, 1);
+    return obs.at(0).obstacle_class;
+  };
+  EXPECT_EQ(classify_with(16, FeatureConfig{}.lining_intrusion_share), kLining);
+  EXPECT_NE(classify_with(16, 1.0), kLining) << "every seed inside the margin, as before";
+  EXPECT_NE(classify_with(50, FeatureConfig{}.lining_intrusion_share), kLining) << "2.5 % of its seeds stand out in the band";
+  EXPECT_EQ(classify_with(0, 1.0), kLining);
 }
 
 TEST(Shadow, BlendedReturnsBeyondABoltJoinItAndEverythingElseStaysAsItWas) {
@@ -458,6 +513,72 @@ TEST(Stray, AFewReturnsBesideAWireWithinItsSpanJoinItAndOthersStayTheirOwn) {
   bolt[0].obstacle_class = kAnchor;
   absorb_strays(bolt, cfg.stray_points, 0.0);
   EXPECT_EQ(bolt.size(), 2u);
+}
+
+// A change of cross-section near the margin is a scatter of patches of the lining (750 a cycle on a
+// generated run, 2.6 s cycles): the patches of one actuator and direction in a row along the track
+// are one change, reported where its deepest patch is, with all of their points, span and profile
+// cells, and the 5 % quantile of their clearances; another actuator's, the other direction's, those beyond the gap and a bolt on the change
+// stay their own.
+TEST(Patch, ALiningChangesPatchesInARowAreOneChangeAtItsDeepestPatch) {
+  auto patch = [](double near_m, int actuator, double clearance_m, float y) {
+    Obstacle o = fragment(near_m, 0.10, y, 7.70, 0.03, 0.0, actuator);
+    o.obstacle_class = kLining;
+    o.clearance_m = clearance_m;
+    o.clearance_now_m = clearance_m + 0.5;
+    o.distance_ahead_m = near_m - 100.0;
+    o.profile_yz_m = {Eigen::Vector2f(y, 7.70f), Eigen::Vector2f(y + 0.012f, 7.71f)};
+    return o;
+  };
+  std::vector<Obstacle> obs;
+  std::set<std::pair<int, int>> cells;  // every profile cell of antenna 1's row
+  int row_points = 0;
+  for (int k = 0; k < 40; ++k) {  // 120.0 .. 128.0 m, 0.1 m gaps; the deepest at 124.0 m
+    const float y = 1.40f + 0.013f * static_cast<float>(k % 7);
+    obs.push_back(patch(120.0 + 0.2 * k, 1, k == 20 ? -0.025 : -0.002 * (k % 5), y));
+    for (const auto& q : obs.back().profile_yz_m)
+      cells.insert({static_cast<int>(std::floor(q.x() / kProfileCell_m)), static_cast<int>(std::floor(q.y() / kProfileCell_m))});
+    row_points += obs.back().points;
+  }
+  obs.push_back(patch(124.0, 2, -0.030, 3.0f));  // antenna 2's
+  obs.push_back(patch(124.3, 2, -0.010, 3.0f));
+  obs.push_back(patch(129.0, 1, -0.010, 1.4f));  // 1.1 m beyond the row
+  obs.push_back(patch(124.1, 1, -0.010, 1.4f));
+  obs.back().direction = -1;                     // ahead of end B
+  Obstacle bolt = fragment(124.05, 0.02, 1.45, 7.70, 0.01, 0.08, 1);
+  bolt.clearance_m = -0.05;
+  obs.push_back(bolt);
+  const FeatureConfig cfg;
+  std::vector<Obstacle> none = obs;
+  FeatureConfig off;
+  off.patch_gap_m = 0;
+  merge_lining_patches(none, off);
+  EXPECT_EQ(none.size(), obs.size());
+  merge_lining_patches(obs, cfg);
+  ASSERT_EQ(obs.size(), 5u);
+  const Obstacle& row = obs[0];
+  EXPECT_EQ(row.obstacle_class, kLining);
+  EXPECT_EQ(row.actuator, 1);
+  // Its clearances: the 5 % quantile of the 40 patches' (the third least), not the one deepest patch's.
+  EXPECT_NEAR(row.clearance_m, -0.008, 1e-12);
+  EXPECT_NEAR(row.clearance_now_m, 0.492, 1e-12);
+  EXPECT_NEAR(row.chainage_m, 124.05, 1e-9);  // the deepest patch's position
+  EXPECT_NEAR(row.lateral_m, 1.40f + 0.013f * 6, 1e-6);
+  EXPECT_NEAR(row.chainage_near_m, 120.0, 1e-9);
+  EXPECT_NEAR(row.chainage_far_m, 127.9, 1e-9);
+  EXPECT_NEAR(row.distance_ahead_m, 20.0, 1e-9);
+  EXPECT_EQ(row.points, row_points);
+  std::set<std::pair<int, int>> merged;
+  for (const auto& q : row.profile_yz_m)
+    EXPECT_TRUE(merged.insert({static_cast<int>(std::floor(q.x() / kProfileCell_m)), static_cast<int>(std::floor(q.y() / kProfileCell_m))}).second);
+  EXPECT_EQ(merged, cells);
+  EXPECT_EQ(obs[1].actuator, 2);  // antenna 2's two: one change, of two patches the nearer's clearance
+  EXPECT_NEAR(obs[1].clearance_m, -0.030, 1e-12);
+  EXPECT_NEAR(obs[1].chainage_far_m, 124.4, 1e-9);
+  EXPECT_NEAR(obs[2].chainage_near_m, 129.0, 1e-12);
+  EXPECT_EQ(obs[3].direction, -1);
+  EXPECT_EQ(obs[4].obstacle_class, kRaised);
+  EXPECT_NEAR(obs[4].clearance_m, -0.05, 1e-12);
 }
 
 // A retracted arm's nearest obstacle part lies in its retraction corridor: an obstacle's "now"

@@ -15,11 +15,11 @@ namespace {
 using risk_test::Box;
 using risk_test::SceneConfig;
 
-pipeline::Detection run(const SceneConfig& scene, const envelope::EnvelopeConfig& env_cfg) {
+pipeline::Detection run(const SceneConfig& scene, const envelope::EnvelopeConfig& env_cfg, const pipeline::DetectionConfig& cfg = {}) {
   envelope::SweptEnvelope env(env_cfg);
   const auto map = risk_test::make_dense_map(scene);
   pipeline::DetectionWorkspace ws;
-  return pipeline::detect_obstacles(map, env, {1, 0.0}, 100.0, pipeline::DetectionConfig{}, ws);
+  return pipeline::detect_obstacles(map, env, {1, 0.0}, 100.0, cfg, ws);
 }
 
 TEST(SpatialFilter, CleanLiningGivesNoObstacle) {
@@ -101,7 +101,10 @@ TEST(SpatialFilter, LiningReachingIntoTheInflatedEnvelopeIsAnIntrusion) {
   auto env_cfg = risk_test::demo_envelope();
   for (auto& v : env_cfg.actuators[2].contour_m) v += Eigen::Vector2d(0.3906, 0.9205) * 0.08;
   SceneConfig scene;
-  const auto d = run(scene, env_cfg);
+  // Each patch of it as the features describe it (before the patches of one change are one).
+  pipeline::DetectionConfig patches;
+  patches.features.patch_gap_m = 0;
+  const auto d = run(scene, env_cfg, patches);
   ASSERT_GE(d.obstacles.size(), 1u);
   const auto& o = d.obstacles[0];
   EXPECT_EQ(o.actuator, 2);
@@ -110,6 +113,19 @@ TEST(SpatialFilter, LiningReachingIntoTheInflatedEnvelopeIsAnIntrusion) {
   // The lining itself: a change of cross-section, with no volume of its own but its box's.
   EXPECT_EQ(o.obstacle_class, tg::obstacle::CLASS_CROSS_SECTION_CHANGE + 0);
   EXPECT_DOUBLE_EQ(o.volume_m3, o.box.volume_m3());
+  // As reported: the lining's patches beside antenna 2 are one change along the zone, never reported further
+  // from the antenna than the lining is; the 5 % quantile of its patches' clearances (each a low
+  // quantile of a few points) lies on the safe side of it by up to 1.8 cm (the nearest patch: 2.6 cm).
+  const auto merged = run(scene, env_cfg);
+  int changes = 0;
+  for (const auto& m : merged.obstacles) {
+    if (m.actuator != 2 || m.obstacle_class != tg::obstacle::CLASS_CROSS_SECTION_CHANGE) continue;
+    ++changes;
+    EXPECT_LE(m.clearance_m, 0.02 + 0.003);
+    EXPECT_GE(m.clearance_m, 0.02 - 0.025);
+  }
+  EXPECT_GE(changes, 1);
+  EXPECT_LE(changes, 3) << "the lining beside antenna 2 reported in pieces";
 }
 
 TEST(SpatialFilter, AWireOffAnAntennasInnerFaceIsAnObstacleNotTheLining) {

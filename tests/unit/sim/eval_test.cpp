@@ -142,7 +142,7 @@ TEST(TruthFile, AFullSimTruthMessageFitsOneDatagram) {
 }
 
 // A scripted run: the train passes a 140 mm bracket-like bolt; the host reports it with a warning
-// from 18 m, and once reports a warning where nothing is.
+// from 18 m (and a fragment of it with the wrong class), and once reports a warning where nothing is.
 TEST(Scorer, DetectionsWarningsErrorsAndFalseAlarmsOfAScriptedRun) {
   const sim::TunnelWorld world(sim::default_double_track_section(),
                                {bolt(1, 30.0, 67.0, 0.01, 0.14), bolt(2, 32.0, 60.0, 0.008, 0.08)});
@@ -169,7 +169,13 @@ TEST(Scorer, DetectionsWarningsErrorsAndFalseAlarmsOfAScriptedRun) {
       rep.size_mm[0] = 140;
       rep.size_mm[1] = rep.size_mm[2] = 10;
       rep.volume_cm3 = static_cast<float>(kPi * 0.25 * 14);
+      rep.points = 45;
       l.obstacles.push_back(rep);
+      // A fragment of it, with the wrong class: half the reports, a tenth of the points.
+      tg::obstacle fragment = rep;
+      fragment.obstacle_class = tg::obstacle::CLASS_CABLE;
+      fragment.points = 5;
+      l.obstacles.push_back(fragment);
     }
     if (t == 5'000'000'000) {  // a warning in the middle of nowhere
       tg::obstacle ghost{};
@@ -194,7 +200,7 @@ TEST(Scorer, DetectionsWarningsErrorsAndFalseAlarmsOfAScriptedRun) {
   EXPECT_NEAR(hit.warning_delay_s, 1.0, 0.1);  // from 20 m to 18 m at 2 m/s, in 0.1 s cycles
   EXPECT_NEAR(hit.position_error_m, 0.02, 0.001);
   EXPECT_NEAR(hit.clearance_error_m, -0.010, 0.001);
-  EXPECT_NEAR(hit.class_accuracy, 1.0, 1e-12);
+  EXPECT_NEAR(hit.class_accuracy, 0.5, 1e-12);
   EXPECT_NEAR(hit.volume_error, 0.0, 0.05);
   EXPECT_FALSE(missed.detected);
   EXPECT_TRUE(missed.expected_detection);
@@ -212,6 +218,7 @@ TEST(Scorer, DetectionsWarningsErrorsAndFalseAlarmsOfAScriptedRun) {
   EXPECT_EQ(row("raised objects >= 5 mm").measured.substr(0, 3), "1/2");
   EXPECT_EQ(row("position error").pass, "yes");
   EXPECT_EQ(row("false alarms").pass, "no");
+  EXPECT_EQ(row("obstacle class").measured, "50 % of matched reports carry the true class (90 % of their points)");
 }
 
 // A large obstacle crosses the watched band in several places and is reported in parts, each with
