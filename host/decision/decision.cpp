@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iterator>
 #include <limits>
+#include <unordered_map>
 
 #include "common/config.hpp"
 
@@ -314,7 +315,10 @@ void Decision::remember(const std::vector<features::Obstacle>& obstacles, const 
   for (const auto* list : {&obstacles, &blockers}) {
     for (const auto& o : *list) {
       if (o.points < config_.min_points || o.profile_yz_m.empty()) continue;
-      memory_.push_back({o.chainage_near_m, o.chainage_far_m, o.profile_yz_m});
+      Remembered r{o.chainage_near_m, o.chainage_far_m, o.profile_yz_m, {}};
+      r.clearance_m.reserve(r.profile.size());
+      for (const auto& p : r.profile) r.clearance_m.push_back(static_cast<float>(working_clearance_m(p)));
+      memory_.push_back(std::move(r));
     }
   }
 }
@@ -345,9 +349,39 @@ std::optional<Plan> Decision::plan_for_superset(const PlanCache& plans, const st
 }
 
 void Decision::append_remembered(double lo_m, double hi_m, std::vector<Eigen::Vector2f>& out) const {
-  for (const auto& m : memory_) {
-    if (m.hi_m < lo_m || m.lo_m > hi_m) continue;
-    out.insert(out.end(), m.profile.begin(), m.profile.end());
+  std::vector<uint32_t> entries;
+  for (size_t m = 0; m < memory_.size(); ++m) {
+    if (memory_[m].hi_m < lo_m || memory_[m].lo_m > hi_m) continue;
+    entries.push_back(static_cast<uint32_t>(m));
+  }
+  gather(entries, nullptr, out);
+}
+
+double Decision::working_clearance_m(const Eigen::Vector2f& p) const {
+  double least = INFINITY;
+  for (const auto& act : envelope_.actuators) least = std::min(least, envelope::signed_distance(act.contour_m, p.cast<double>()));
+  return least;
+}
+
+void Decision::gather(const std::vector<uint32_t>& entries, const std::vector<Eigen::Vector2f>* own, std::vector<Eigen::Vector2f>& out) const {
+  // Per square: the index in out of its point so far, and that point's clearance.
+  std::unordered_map<int64_t, std::pair<size_t, float>> cell;
+  auto add = [&](const Eigen::Vector2f& p, float clearance_m) {
+    const auto iy = static_cast<int64_t>(std::floor(p.x() / features::kProfileCell_m));
+    const auto iz = static_cast<int64_t>(std::floor(p.y() / features::kProfileCell_m));
+    const auto [it, fresh] = cell.try_emplace(iy * 1'000'003 + iz, out.size(), clearance_m);
+    if (fresh) {
+      out.push_back(p);
+    } else if (clearance_m < it->second.second) {
+      out[it->second.first] = p;
+      it->second.second = clearance_m;
+    }
+  };
+  if (own)
+    for (const auto& p : *own) add(p, static_cast<float>(working_clearance_m(p)));
+  for (uint32_t m : entries) {
+    const auto& e = memory_[m];
+    for (size_t k = 0; k < e.profile.size(); ++k) add(e.profile[k], e.clearance_m[k]);
   }
 }
 
@@ -412,10 +446,10 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
         for (size_t m = 0; m < memory_.size(); ++m) {
           if (memory_[m].hi_m >= lo && memory_[m].lo_m <= hi) key.push_back(static_cast<uint32_t>(m));
         }
-        // Its own profile and the remembered ones of key (what append_remembered(lo, hi) gives).
+        // Its own profile and the remembered ones of key (what append_remembered(lo, hi) gives), gathered.
         auto own_joint = [&] {
-          auto joint = std::make_shared<std::vector<Eigen::Vector2f>>(o.profile_yz_m);
-          for (uint32_t m : key) joint->insert(joint->end(), memory_[m].profile.begin(), memory_[m].profile.end());
+          auto joint = std::make_shared<std::vector<Eigen::Vector2f>>();
+          gather(key, &o.profile_yz_m, *joint);
           return joint;
         };
         auto [planned, fresh] = plans.try_emplace(key);

@@ -174,8 +174,18 @@ class Decision {
   // profiles of obstacles and blockers until the arm has passed them.
   void remember(const std::vector<features::Obstacle>& obstacles, const std::vector<features::Obstacle>& blockers,
                 const Motion& motion);
-  // Appends the profiles remembered between these chainages (any overlap).
+  // Appends the profiles remembered between these chainages (any overlap), gathered (gather()).
   void append_remembered(double lo_m, double hi_m, std::vector<Eigen::Vector2f>& out) const;
+  // The profiles of these remembered entries (and own, when given), one point per
+  // features::kProfileCell_m square of the cross-section: of those in it, the nearest the working
+  // position's contours. A change of cross-section alongside the arm is remembered from every cycle
+  // that saw it, the same squares again and again: on a generated run (seed 504, a deep transition
+  // over the whole arch) 200 entries and 19,000 points, and the plans against them took 230-330 ms a
+  // cycle. Every remembered point stays within a square's diagonal (28 mm) of one gathered, as every
+  // point of an obstacle does of its profile (features::cover_section).
+  void gather(const std::vector<uint32_t>& entries, const std::vector<Eigen::Vector2f>* own, std::vector<Eigen::Vector2f>& out) const;
+  // A profile point's clearance to the working position's contours (the least over them).
+  double working_clearance_m(const Eigen::Vector2f& p) const;
   // One cycle's plans, by the remembered entries (indices into memory_, ascending) they were made
   // against: the profile points they cover.
   struct Planned {
@@ -192,6 +202,7 @@ class Decision {
   struct Remembered {
     double lo_m, hi_m;                      // chainage span
     std::vector<Eigen::Vector2f> profile;   // cross-section
+    std::vector<float> clearance_m;         // of each profile point: working_clearance_m
   };
   DecisionConfig config_;
   envelope::EnvelopeConfig envelope_;

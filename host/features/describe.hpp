@@ -139,7 +139,6 @@ void include_corridor_parts(std::vector<Obstacle>& obstacles, const std::vector<
 // cluster then lies within the square's diagonal (28 mm) of a profile point, less than the margin and
 // clearance allowance a plan keeps (30 + 20 mm); a fixed number of samples (48, as before) left
 // gaps of 10 cm and more along a catenary frame's tubes, which a plan could have posed an antenna in.
-inline constexpr double kProfileCell_m = 0.02;
 void cover_section(std::span<const Eigen::Vector2f> yz_m, std::vector<Eigen::Vector2f>& profile);
 
 }  // namespace tg::features

@@ -10,6 +10,10 @@
 
 namespace tg::features {
 
+// The side of the cross-section's squares a profile keeps one point of (features::cover_section; the
+// decision's remembered profiles, gathered for a plan).
+inline constexpr double kProfileCell_m = 0.02;
+
 struct Obstacle {
   int32_t track_id = 0;                // stable id across cycles (tracking), >= 1 once tracked
   int8_t obstacle_class = 0;           // tg::obstacle::CLASS_*

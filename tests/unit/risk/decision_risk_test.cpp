@@ -380,6 +380,43 @@ TEST(DecisionRisk, ManyPatchesThatShareAPlanGetTheRetractionThatClearsThemAll) {
   for (const auto& o : obs) EXPECT_EQ(o.risk_level, +tg::obstacle::RISK_WARNING) << o.track_id;
 }
 
+// A change of cross-section alongside the arm is remembered from every cycle that saw it: the same
+// squares of the cross-section again and again, 200 entries on a generated run. The plans gather
+// them one point per square, the nearest: the command is the plan against every point remembered,
+// and keeps the margin from each.
+TEST(DecisionRisk, ACrossSectionRememberedFromManyCyclesIsClearedAtItsNearestPoints) {
+  DecisionConfig cfg;
+  cfg.clearance_allowance_m = 0.0;
+  auto env = mast_and_antenna();
+  env.arm_front_x_m = 0.75;
+  env.arm_rear_x_m = -0.75;
+  env.zone_near_m = 3.0;
+  env.zone_far_m = 20.0;
+  Decision d(cfg, env);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> dz(0.0f, 0.012f);
+  std::vector<Eigen::Vector2f> all;
+  Command c;
+  for (int k = 0; k < 20; ++k) {
+    // The lining 4-16 mm above the antenna's top over its width, from the zone's near edge on: each
+    // cycle's patch reaches nearer than the zone, so every cycle's stays remembered.
+    const double chainage = 100.0 + 0.14 * k, front = chainage + env.arm_front_x_m;
+    auto o = tracked(1, 0.004, env.zone_near_m - 0.01, front + env.zone_near_m - 0.01);
+    o.chainage_far_m = front + 8.0;
+    o.height_m = 0.0;
+    o.obstacle_class = tg::obstacle::CLASS_CROSS_SECTION_CHANGE;
+    for (int i = 0; i < 10; ++i) o.profile_yz_m.emplace_back(-0.45f + 0.1f * static_cast<float>(i), 7.204f + dz(rng));
+    all.insert(all.end(), o.profile_yz_m.begin(), o.profile_yz_m.end());
+    std::vector<features::Obstacle> obs{o};
+    c = d.update(obs, {true, chainage, 1.389, 1}, k * kS / 10);
+  }
+  const Plan want = plan_retraction(all, env, env.margin_m, cfg.step_mm, cfg.max_retraction_mm);
+  ASSERT_TRUE(want.feasible);
+  EXPECT_GT(want.retraction_mm[1], 0);
+  EXPECT_EQ(c.retraction_mm, want.retraction_mm);
+  EXPECT_GE(pose_clearance(all, env, c.retraction_mm), env.margin_m);
+}
+
 TEST(PlanRetraction, ATubeThroughTheAntennaNeedsTheArmOrCannotBeCleared) {
   // A vertical tube at y = 0.2 from the vault down to z 5.0: moving the antenna down (1 m at most) does
   // not clear it.
