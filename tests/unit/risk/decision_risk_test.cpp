@@ -163,6 +163,14 @@ envelope::EnvelopeConfig mast_and_antenna() {
   return c;
 }
 
+// The same, 1.5 m long along the track (the arm's faces 0.75 m before and behind its origin).
+envelope::EnvelopeConfig mast_and_antenna_1500_mm_long() {
+  auto env = mast_and_antenna();
+  env.arm_front_x_m = 0.75;
+  env.arm_rear_x_m = -0.75;
+  return env;
+}
+
 // The same, retracting sideways: the arm's and the antenna's moves are not along one line.
 envelope::EnvelopeConfig swung_mast_and_antenna() {
   auto env = mast_and_antenna();
@@ -355,9 +363,7 @@ TEST(PlanRetraction, PoseKeepsAndPathKeepsAreTheFullMinimumAgainstTheMargin) {
 TEST(DecisionRisk, ManyPatchesThatShareAPlanGetTheRetractionThatClearsThemAll) {
   DecisionConfig cfg;
   cfg.clearance_allowance_m = 0.0;
-  auto env = mast_and_antenna();
-  env.arm_front_x_m = 0.75;
-  env.arm_rear_x_m = -0.75;
+  const auto env = mast_and_antenna_1500_mm_long();
   Decision d(cfg, env);
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> y(-0.45f, 0.45f), dz(0.0f, 0.005f);
@@ -387,11 +393,7 @@ TEST(DecisionRisk, ManyPatchesThatShareAPlanGetTheRetractionThatClearsThemAll) {
 TEST(DecisionRisk, ACrossSectionRememberedFromManyCyclesIsClearedAtItsNearestPoints) {
   DecisionConfig cfg;
   cfg.clearance_allowance_m = 0.0;
-  auto env = mast_and_antenna();
-  env.arm_front_x_m = 0.75;
-  env.arm_rear_x_m = -0.75;
-  env.zone_near_m = 3.0;
-  env.zone_far_m = 20.0;
+  const auto env = mast_and_antenna_1500_mm_long();
   Decision d(cfg, env);
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> dz(0.0f, 0.012f);
@@ -452,13 +454,11 @@ TEST(PlanRetraction, ATubeThroughTheAntennaNeedsTheArmOrCannotBeCleared) {
 // its plan, P included, swings the antenna 330 mm left, past the rod, and leaves it up. Together the
 // antenna goes down and left, onto the box.
 struct RodBoxTube {
-  envelope::EnvelopeConfig env = mast_and_antenna();
+  envelope::EnvelopeConfig env = mast_and_antenna_1500_mm_long();
   features::Obstacle p = tracked(1, -0.3, 10, 110), q = tracked(2, -0.3, 15, 115);
   std::vector<Eigen::Vector2f> all;  // both profiles
   RodBoxTube() {
     env.actuators[0].retract_direction = {-1, 0};
-    env.arm_front_x_m = 0.75;
-    env.arm_rear_x_m = -0.75;
     for (float z = 6.9f; z <= 7.3f; z += 0.05f) p.profile_yz_m.emplace_back(0.45f, z);
     p.profile_yz_m.emplace_back(-0.7f, 6.75f);
     for (float z = 5.0f; z <= 7.6f; z += 0.05f) q.profile_yz_m.emplace_back(0.2f, z);
