@@ -348,12 +348,16 @@ std::optional<Plan> Decision::plan_for_superset(const PlanCache& plans, const st
   return *best_plan;
 }
 
+void Decision::remembered_between(double lo_m, double hi_m, std::vector<uint32_t>& entries) const {
+  entries.clear();
+  for (size_t m = 0; m < memory_.size(); ++m) {
+    if (memory_[m].hi_m >= lo_m && memory_[m].lo_m <= hi_m) entries.push_back(static_cast<uint32_t>(m));
+  }
+}
+
 void Decision::append_remembered(double lo_m, double hi_m, std::vector<Eigen::Vector2f>& out) const {
   std::vector<uint32_t> entries;
-  for (size_t m = 0; m < memory_.size(); ++m) {
-    if (memory_[m].hi_m < lo_m || memory_[m].lo_m > hi_m) continue;
-    entries.push_back(static_cast<uint32_t>(m));
-  }
+  remembered_between(lo_m, hi_m, entries);
   gather(entries, nullptr, out);
 }
 
@@ -367,9 +371,7 @@ void Decision::gather(const std::vector<uint32_t>& entries, const std::vector<Ei
   // Per square: the index in out of its point so far, and that point's clearance.
   std::unordered_map<int64_t, std::pair<size_t, float>> cell;
   auto add = [&](const Eigen::Vector2f& p, float clearance_m) {
-    const auto iy = static_cast<int64_t>(std::floor(p.x() / features::kProfileCell_m));
-    const auto iz = static_cast<int64_t>(std::floor(p.y() / features::kProfileCell_m));
-    const auto [it, fresh] = cell.try_emplace(iy * 1'000'003 + iz, out.size(), clearance_m);
+    const auto [it, fresh] = cell.try_emplace(features::profile_cell(p), out.size(), clearance_m);
     if (fresh) {
       out.push_back(p);
     } else if (clearance_m < it->second.second) {
@@ -442,10 +444,7 @@ Command Decision::update(std::vector<features::Obstacle>& obstacles, const Motio
         // Obstacles whose spans take in the same remembered entries plan against the same points
         // (each obstacle is itself remembered): one plan for them all. At a change of cross-section
         // 250 patches made about 110 distinct sets.
-        key.clear();
-        for (size_t m = 0; m < memory_.size(); ++m) {
-          if (memory_[m].hi_m >= lo && memory_[m].lo_m <= hi) key.push_back(static_cast<uint32_t>(m));
-        }
+        remembered_between(lo, hi, key);
         // Its own profile and the remembered ones of key (what append_remembered(lo, hi) gives), gathered.
         auto own_joint = [&] {
           auto joint = std::make_shared<std::vector<Eigen::Vector2f>>();

@@ -174,7 +174,9 @@ class Decision {
   // profiles of obstacles and blockers until the arm has passed them.
   void remember(const std::vector<features::Obstacle>& obstacles, const std::vector<features::Obstacle>& blockers,
                 const Motion& motion);
-  // Appends the profiles remembered between these chainages (any overlap), gathered (gather()).
+  // The remembered entries between these chainages (any overlap), ascending.
+  void remembered_between(double lo_m, double hi_m, std::vector<uint32_t>& entries) const;
+  // Appends the profiles remembered between these chainages, gathered (gather()).
   void append_remembered(double lo_m, double hi_m, std::vector<Eigen::Vector2f>& out) const;
   // The profiles of these remembered entries (and own, when given), one point per
   // features::kProfileCell_m square of the cross-section: of those in it, the nearest the working

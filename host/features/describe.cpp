@@ -380,11 +380,8 @@ std::vector<Obstacle> describe(const cluster::Clusters& clusters, const Context&
 void cover_section(std::span<const Eigen::Vector2f> yz_m, std::vector<Eigen::Vector2f>& profile) {
   std::unordered_set<int64_t> taken;
   taken.reserve(yz_m.size());
-  for (const auto& p : yz_m) {
-    const auto iy = static_cast<int64_t>(std::floor(p.x() / kProfileCell_m));
-    const auto iz = static_cast<int64_t>(std::floor(p.y() / kProfileCell_m));
-    if (taken.insert(iy * 1'000'003 + iz).second) profile.push_back(p);
-  }
+  for (const auto& p : yz_m)
+    if (taken.insert(profile_cell(p)).second) profile.push_back(p);
 }
 
 namespace {

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -13,6 +14,12 @@ namespace tg::features {
 // The side of the cross-section's squares a profile keeps one point of (features::cover_section; the
 // decision's remembered profiles, gathered for a plan).
 inline constexpr double kProfileCell_m = 0.02;
+// The square a cross-section point (track y, z) lies in, as one key.
+inline int64_t profile_cell(const Eigen::Vector2f& yz_m) {
+  const auto iy = static_cast<int64_t>(std::floor(yz_m.x() / kProfileCell_m));
+  const auto iz = static_cast<int64_t>(std::floor(yz_m.y() / kProfileCell_m));
+  return iy * 1'000'003 + iz;
+}
 
 struct Obstacle {
   int32_t track_id = 0;                // stable id across cycles (tracking), >= 1 once tracked

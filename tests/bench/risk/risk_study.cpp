@@ -210,14 +210,17 @@ int run_study(int argc, char** argv) {
     const pipeline::CycleOutput out = pipe.process(in);
     const double process_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - process_start).count();
     ++frames;
-    char load[200];
-    std::snprintf(load, sizeof load, "t %.1f s, chainage %.2f m: %ld zone points, %ld candidates, %d clusters, %zu obstacles", t_s,
-                  s_now, static_cast<long>(out.sweep.watched), static_cast<long>(out.candidate_points), out.clusters,
-                  out.obstacles.size());
-    if (process_ms > longest_ms) longest_ms = process_ms, longest_at = load;
+    auto load = [&] {
+      char text[200];
+      std::snprintf(text, sizeof text, "t %.1f s, chainage %.2f m: %ld zone points, %ld candidates, %d clusters, %zu obstacles", t_s,
+                    s_now, static_cast<long>(out.sweep.watched), static_cast<long>(out.candidate_points), out.clusters,
+                    out.obstacles.size());
+      return std::string(text);
+    };
+    if (process_ms > longest_ms) longest_ms = process_ms, longest_at = load();
     if (process_ms > kCycleBudget_ms) {
       ++over_budget;
-      if (!quiet) std::fprintf(stderr, "cycle over %.0f ms: %.1f ms at %s\n", kCycleBudget_ms, process_ms, load);
+      if (!quiet) std::fprintf(stderr, "cycle over %.0f ms: %.1f ms at %s\n", kCycleBudget_ms, process_ms, load().c_str());
     }
     if (std::isfinite(probe_chainage) && std::abs(probe_chainage - s_now) < 22) {
       // The same detection again, to look at its intermediate points near the probe.
