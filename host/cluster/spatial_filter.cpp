@@ -23,6 +23,8 @@ struct Lining {
   double sigma_m = 0;
   bool known = false;
   bool absent = false;  // a face looking away from the lining: none within the window (Cells::faces_lining)
+  bool plain = false;   // its own cell is one plain surface (Candidate::lining_surface) ...
+  double own_median_m = INFINITY;  // ... whose median this is
   double at(double s_m, double u_m) const { return std::clamp(c0_m + ds * (s_m - s0_m) + du * (u_m - u0_m), lo_m, hi_m); }
 };
 
@@ -142,6 +144,7 @@ FilterConfig parse_filter_config(config::Node& n) {
   c.cell_across_m = n.number("cell_across_m", {0.01, 1, "m"}, c.cell_across_m);
   c.nominal_gap_m = n.number("nominal_gap_m", {0.0, 1, "m"}, c.nominal_gap_m);
   c.fallback_sigma_m = n.number("fallback_sigma_m", {0.0, 0.2, "m"}, c.fallback_sigma_m);
+  c.surface_sigma_m = n.number("surface_sigma_m", {0.0, 0.2, "m"}, c.surface_sigma_m);
   c.min_cell_points = static_cast<int>(n.integer("min_cell_points", {1, 10000}, c.min_cell_points));
   c.proud_sigmas = n.number("proud_sigmas", {0, 20}, c.proud_sigmas);
   c.min_proud_m = n.number("min_proud_m", {0, 0.5, "m"}, c.min_proud_m);
@@ -296,6 +299,13 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
         }
       }
     }
+    // Is its own cell one plain surface? Where the lining turns within a cell (beyond an antenna's end)
+    // its spread is the turn's.
+    if (known(ci)) {
+      const Stat& own = cell_stat(ci);
+      l.plain = own.sigma_m <= cfg.surface_sigma_m;
+      l.own_median_m = own.median_m;
+    }
     return l;
   };
 
@@ -303,11 +313,12 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
   // monitor contour (the lining between antennas) only what stands proud counts, up to the lining
   // window: nothing there can intrude, and the lining's distance to it is its own.
   const double band_edge = std::max(band_m, margin);
-  auto lining_of = [&](const envelope::ZonePoint& z, size_t ci, double* lining_m, double* sigma_m, bool* absent) {
+  auto lining_of = [&](const envelope::ZonePoint& z, size_t ci, double* lining_m, double* sigma_m, bool* absent, double* surface_m) {
     const Lining& l = lining_at(z, ci);
     *lining_m = cfg.nominal_gap_m;
     *sigma_m = cfg.fallback_sigma_m;
     *absent = l.absent;
+    *surface_m = INFINITY;
     if (!l.known) return false;
     double u = z.u_m;
     const double perimeter = cells.perimeter(z.contour);
@@ -315,15 +326,19 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     if (l.u0_m - u > 0.5 * perimeter) u += perimeter;
     *lining_m = l.at(z.s_m, u);
     *sigma_m = l.sigma_m;
+    // The surface there: the model, never beyond its own cell's median. Beside a cell where the lining
+    // turns, the plane through the 3 x 3 medians is tilted by that cell's (6-16 mm beyond a plain cell's
+    // lining); on a ramp, the plane at the cell's near end is the nearer of the two.
+    if (l.plain) *surface_m = std::min(*lining_m, l.own_median_m);
     return true;
   };
   for (size_t i = 0; i < zone.size(); ++i) {
     const auto& z = zone[i];
     if (z.clearance_m >= cfg.lining_window_m) continue;
     const bool monitor = env.is_monitor(z.contour);
-    double lining_m, sigma_m;
+    double lining_m, sigma_m, surface_m;
     bool lining_absent;
-    const bool lining_known = lining_of(z, static_cast<size_t>(cell_of[i]), &lining_m, &sigma_m, &lining_absent);
+    const bool lining_known = lining_of(z, static_cast<size_t>(cell_of[i]), &lining_m, &sigma_m, &lining_absent, &surface_m);
     const double seed_proud = std::max(cfg.proud_sigmas * sigma_m, cfg.min_proud_m);
     const double grow_proud = std::min(seed_proud, std::max(cfg.grow_sigmas * sigma_m, cfg.min_grow_m));
     const double edge = monitor ? cfg.lining_window_m : band_edge;
@@ -364,9 +379,10 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     // What the decision needs: the clearance to the actuators' envelope (a monitor contour is not one).
     const auto real = monitor ? env.working().clearance({z.y_m, z.z_m}) : envelope::Clearance{distance, z.contour};
     const bool lining_noise = intrusion && lining_known && lining_m >= margin && proud < seed_proud;
+    const bool lining_surface = intrusion && lining_known && !lining_absent && std::isfinite(surface_m) && proud < seed_proud;
     r.candidates.push_back({static_cast<uint32_t>(i), seed, intrusion, lining_noise, lining_absent, static_cast<int8_t>(real.actuator),
                             static_cast<float>(real.plain_m), static_cast<float>(lining_m), static_cast<float>(proud),
-                            static_cast<float>(sigma_m)});
+                            static_cast<float>(sigma_m), lining_surface, static_cast<float>(lining_surface ? surface_m : lining_m)});
   }
   return r;
 }

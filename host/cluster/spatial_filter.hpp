@@ -41,6 +41,10 @@ struct FilterConfig {
   double cell_across_m = 0.10;       // lining cell along the contour
   double nominal_gap_m = 0.10;       // the GPR's working distance: the lining assumed where too few points tell
   double fallback_sigma_m = 0.015;   // lining spread assumed there
+  // A cell whose lining spreads more than this is not one plain surface (beyond an antenna's end the
+  // lining turns away within a cell: 22-32 mm there, 9-13 mm on the plain lining beside it); its
+  // model is no better than its points' own distances (Candidate::lining_surface).
+  double surface_sigma_m = 0.02;
   int min_cell_points = 6;           // fewer: the cell says nothing about the lining
   double proud_sigmas = 3.5;         // how far (in lining spreads) a point must stand out of the lining
   double min_proud_m = 0.02;         // ... and at least this far
@@ -64,6 +68,11 @@ struct Candidate {
   float lining_clearance_m;  // the lining's distance to the watched contour at this point (model)
   float proud_m;             // how far it stands out of the lining
   float lining_sigma_m;      // spread of the lining's points there (range noise along its normal)
+  // Inside the inflated envelope and out of the modelled lining by less than a band seed, where its
+  // own cell is one plain surface (spread within surface_sigma_m), wherever the lining lies: the
+  // lining itself reaching in, whose distance here is surface_clearance_m, not this return's noisy one.
+  bool lining_surface = false;
+  float surface_clearance_m = 0;  // the lining's model here, never beyond its own cell's median (lining_surface)
 };
 
 struct FilterResult {

@@ -221,6 +221,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   size_t lining_absent = 0;  // points beside faces looking away from the lining
   size_t seeds = 0, noise_seeds = 0;  // its seeds, and those only the lining's noise carried inside the margin
   size_t intrusion_seeds = 0;         // ... and those inside the margin
+  bool surfaced = false;              // some of its points stand for the lining's model inside the margin (not lining_noise)
   std::array<int, 4> per_actuator{};
   std::vector<std::pair<float, Eigen::Vector2f>> section;  // (clearance, y z)
   for (size_t k = 0; k < members.size(); ++k) {
@@ -233,11 +234,17 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     const auto& z = ctx.zone[cand.zone_index];
     const Eigen::Vector3d p = ctx.map[z.index].xyz_m.cast<double>();
     xyz.push_back(p);
-    // A point that only the lining's noise carried inside the margin stands for the lining there:
-    // the clearance of a surface beyond the margin is not that of its noise's near tail (a transition
-    // 49 mm from the antennas was reported at 25 mm in every cycle). Not beside the mast (actuator
-    // 0), where the filter's "lining" is whatever is there.
-    const double noise_m = cand.lining_noise && cand.actuator != 0 ? cand.proud_m : 0.0f;
+    // A point on the lining, within its noise of the lining's model, stands for the lining there: the
+    // clearance of a surface is not that of its noise's near tail. A transition 49 mm from the
+    // antennas (beyond the margin: lining_noise) was reported at 25 mm in every cycle; narrowings
+    // inside the margin (lining_surface) 2.3 cm too near in the median cycle of sections_load. Not
+    // beside the mast (actuator 0), where the filter's "lining" is whatever is there.
+    const bool beside_lining = cand.actuator != 0;
+    const bool surface = cand.lining_surface && !cand.lining_noise && beside_lining;
+    surfaced = surfaced || surface;
+    const double noise_m = surface                               ? cand.surface_clearance_m - cand.clearance_m
+                           : cand.lining_noise && beside_lining ? cand.proud_m
+                                                                 : 0.0;
     clearance.push_back(cand.clearance_m + noise_m);
     clearance_now.push_back(ctx.envelope->clearance_now_m(z.y_m, z.z_m) + noise_m);
     proud.push_back(cand.proud_m);
@@ -284,11 +291,13 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   // A cluster whose clearances spread no more than the range noise is one surface at one distance
   // (the lining standing inwards, a face parallel to the envelope): its median is the unbiased
   // estimate. Otherwise the nearest part counts: a low quantile, which noise biases low (safe side).
+  // Not where its points stand for the lining's model inside the margin: the model has no noise to
+  // average, and a spread within the noise's is a ramp, whose nearest end counts.
   const double noise_m = median(sigma);
   const double centre_m = median(clearance);
   std::vector<double> dev;
   for (double c : clearance) dev.push_back(std::abs(c - centre_m));
-  const bool flat = clearance.size() >= 30 && 1.4826 * median(dev) <= cfg.flat_spread * noise_m;
+  const bool flat = !surfaced && clearance.size() >= 30 && 1.4826 * median(dev) <= cfg.flat_spread * noise_m;
   if (flat) {
     o.clearance_m = centre_m;
     o.clearance_now_m = median(clearance_now);

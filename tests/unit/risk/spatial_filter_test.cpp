@@ -113,16 +113,16 @@ TEST(SpatialFilter, LiningReachingIntoTheInflatedEnvelopeIsAnIntrusion) {
   // The lining itself: a change of cross-section, with no volume of its own but its box's.
   EXPECT_EQ(o.obstacle_class, tg::obstacle::CLASS_CROSS_SECTION_CHANGE + 0);
   EXPECT_DOUBLE_EQ(o.volume_m3, o.box.volume_m3());
-  // As reported: the lining's patches beside antenna 2 are one change along the zone, never reported further
-  // from the antenna than the lining is; the 5 % quantile of its patches' clearances (each a low
-  // quantile of a few points) lies on the safe side of it by up to 1.8 cm (the nearest patch: 2.6 cm).
+  // As reported: the lining's patches beside antenna 2 are one change along the zone, at the lining's
+  // distance within the requirement's 1 cm. Each of its points stands for the lining model there, not
+  // for its own range noise: with the points' own distances, the change's clearance lay 1.8 cm on the
+  // safe side (the nearest patch: 2.6 cm).
   const auto merged = run(scene, env_cfg);
   int changes = 0;
   for (const auto& m : merged.obstacles) {
     if (m.actuator != 2 || m.obstacle_class != tg::obstacle::CLASS_CROSS_SECTION_CHANGE) continue;
     ++changes;
-    EXPECT_LE(m.clearance_m, 0.02 + 0.003);
-    EXPECT_GE(m.clearance_m, 0.02 - 0.025);
+    EXPECT_NEAR(m.clearance_m, 0.02, 0.01) << "a change of " << m.points << " points";
   }
   EXPECT_GE(changes, 1);
   EXPECT_LE(changes, 3) << "the lining beside antenna 2 reported in pieces";
@@ -219,6 +219,55 @@ TEST(SpatialFilter, TheLiningAtTheZonesEndIsNotCarriedPastItsCellsByAStepInTheNe
   }
   EXPECT_GT(plate_seeds, 100) << "the plate is inside the inflated envelope";
   EXPECT_EQ(lining_seeds, 0);
+}
+
+TEST(SpatialFilter, TheLiningInsideTheMarginStandsForItsModelWhereItIsOnePlainSurface) {
+  // The lining 10 mm from antenna 2, inside the 30 mm margin, 5-7 m ahead, with +-5 mm of noise, over
+  // four cells across; in the fifth it turns away from the antenna, 10 -> 90 mm across the cell (as
+  // beyond an antenna's end). On the plain lining a candidate stands for the lining's model (the
+  // features take the model's distance, not the noise's near tail); where the lining turns within a
+  // cell, the cell's median is no surface, and beside it the plane through the 3 x 3 cells is tilted
+  // by that median (16-29 mm where the lining is at 10 mm): there each point's own distance stands.
+  const auto env_cfg = risk_test::demo_envelope();
+  envelope::SweptEnvelope env(env_cfg);
+  const double front = env_cfg.arm_front_x_m;
+  const double u0 = 0.3 * env.perimeter_m(2);
+  const FilterConfig cfg;
+  uint64_t state = 777;
+  auto noise_m = [&state] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>((state >> 33) % 1001) * 1e-5 - 0.005;  // +-5 mm
+  };
+  auto turning = [&](double u) { return u >= u0 + 4 * cfg.cell_across_m; };
+  std::vector<envelope::ZonePoint> zone;
+  std::vector<double> lining_m;  // where the lining is, without the noise
+  for (double ahead = 5.0; ahead < 7.0; ahead += 0.02) {
+    for (double u = u0 + 0.005; u < u0 + 5 * cfg.cell_across_m; u += 0.01) {
+      const double across = (u - u0 - 4 * cfg.cell_across_m) / cfg.cell_across_m;  // 0 .. 1 in the fifth cell
+      lining_m.push_back(turning(u) ? 0.010 + 0.080 * across : 0.010);
+      zone.push_back({static_cast<uint32_t>(zone.size()), 1, 2, 0, true, static_cast<float>(front + ahead), static_cast<float>(ahead),
+                      0.0f, 0.0f, static_cast<float>(lining_m.back() + noise_m()), static_cast<float>(u)});
+    }
+  }
+  const auto r = spatial_filter(zone, env, env_cfg.monitor_band_m, cfg);
+  int plain = 0, plain_surface = 0, turned = 0;
+  for (const auto& c : r.candidates) {
+    if (!c.intrusion) continue;
+    const auto& z = zone[c.zone_index];
+    turned += turning(z.u_m);
+    plain += !turning(z.u_m);
+    if (!c.lining_surface) continue;
+    plain_surface += !turning(z.u_m);
+    // Never beyond the lining (the safe side), and where it is plain, at it.
+    const double truth_m = lining_m[c.zone_index];
+    EXPECT_LE(c.surface_clearance_m, truth_m + 0.005) << z.ahead_m << " m ahead, " << z.u_m - u0 << " m across";
+    if (!turning(z.u_m)) {
+      EXPECT_NEAR(c.surface_clearance_m, truth_m, 0.005) << z.ahead_m << " m ahead, " << z.u_m - u0 << " m across";
+    }
+  }
+  EXPECT_GT(plain, 1000);
+  EXPECT_GT(plain_surface, 0.9 * plain) << "the returns of the plain lining stand for its model";
+  EXPECT_GT(turned, 20) << "the turning lining reaches inside the margin at the cell's near side";
 }
 
 }  // namespace
