@@ -23,8 +23,7 @@ struct Lining {
   double sigma_m = 0;
   bool known = false;
   bool absent = false;  // a face looking away from the lining: none within the window (Cells::faces_lining)
-  bool plain = false;   // its own cell is one plain surface (Candidate::lining_surface) ...
-  double own_median_m = INFINITY;  // ... whose median this is
+  double own_median_m = INFINITY;  // its own cell's median where that cell is one plain surface (Candidate::lining_surface)
   double at(double s_m, double u_m) const { return std::clamp(c0_m + ds * (s_m - s0_m) + du * (u_m - u0_m), lo_m, hi_m); }
 };
 
@@ -303,8 +302,7 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     // its spread is the turn's.
     if (known(ci)) {
       const Stat& own = cell_stat(ci);
-      l.plain = own.sigma_m <= cfg.surface_sigma_m;
-      l.own_median_m = own.median_m;
+      if (own.sigma_m <= cfg.surface_sigma_m) l.own_median_m = own.median_m;
     }
     return l;
   };
@@ -329,7 +327,7 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     // The surface there: the model, never beyond its own cell's median. Beside a cell where the lining
     // turns, the plane through the 3 x 3 medians is tilted by that cell's (6-16 mm beyond a plain cell's
     // lining); on a ramp, the plane at the cell's near end is the nearer of the two.
-    if (l.plain) *surface_m = std::min(*lining_m, l.own_median_m);
+    if (std::isfinite(l.own_median_m)) *surface_m = std::min(*lining_m, l.own_median_m);
     return true;
   };
   for (size_t i = 0; i < zone.size(); ++i) {
