@@ -23,7 +23,11 @@ struct Lining {
   double sigma_m = 0;
   bool known = false;
   bool absent = false;  // a face looking away from the lining: none within the window (Cells::faces_lining)
-  double own_median_m = INFINITY;  // its own cell's median where that cell is one plain surface (Candidate::lining_surface)
+  // Where the model is one plain surface here, it is never taken beyond this (Candidate::lining_surface):
+  // its own cell's median, the highest median the plane went through where the cell holds too few
+  // points, or the top of the cell's own plane where the lining turns within it; INFINITY where the
+  // model is no plain surface.
+  double surface_bound_m = INFINITY;
   double at(double s_m, double u_m) const { return std::clamp(c0_m + ds * (s_m - s0_m) + du * (u_m - u0_m), lo_m, hi_m); }
 };
 
@@ -54,6 +58,27 @@ bool fit_plane(const std::vector<Sample>& v, double s0, double u0, double* c0, d
   *c0 = sol[0];
   *ds = sol[1];
   *du = sol[2];
+  return true;
+}
+
+// The lining where it turns within a cell (beyond an antenna's end the contour's distance to it
+// changes 20-30 mm across a 0.10 m cell): a plane through the cell's own points, refitted without
+// those out of it by more than 2.5 spreads (a bolt's returns), and its residual spread. False when the
+// points do not span both directions or a plane does not describe them (a plate's edge across the
+// cell: two levels).
+bool fit_own_plane(std::vector<Sample>& v, double s0, double u0, double* c0, double* ds, double* du, double* sigma_m) {
+  std::vector<float> res;
+  for (int pass = 0; pass < 2; ++pass) {
+    if (!fit_plane(v, s0, u0, c0, ds, du)) return false;
+    res.clear();
+    for (const auto& x : v) {
+      if (x.used) res.push_back(static_cast<float>(std::abs(x.c - (*c0 + *ds * (x.s - s0) + *du * (x.u - u0)))));
+    }
+    *sigma_m = 1.4826 * kth_smallest(std::span<float>(res), res.size() / 2);
+    if (pass == 1) break;
+    const double tol = 2.5 * *sigma_m;
+    for (auto& x : v) x.used = std::abs(x.c - (*c0 + *ds * (x.s - s0) + *du * (x.u - u0))) <= tol;
+  }
   return true;
 }
 
@@ -173,12 +198,14 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
   }
   for (size_t c = 0; c < n_cells; ++c) start[c + 1] += start[c];
   std::vector<float> values(start[n_cells]);
+  std::vector<uint32_t> member(start[n_cells]);  // the zone point of each value (a turning cell's own plane)
   std::vector<double> sum_s(n_cells, 0.0), sum_u(n_cells, 0.0);
   {
     std::vector<uint32_t> fill(start.begin(), start.end() - 1);
     for (size_t i = 0; i < zone.size(); ++i) {
       if (cell_of[i] < 0) continue;
       const auto c = static_cast<size_t>(cell_of[i]);
+      member[fill[c]] = static_cast<uint32_t>(i);
       values[fill[c]++] = zone[i].clearance_m;
       sum_s[c] += zone[i].s_m;
       sum_u[c] += zone[i].u_m;
@@ -223,6 +250,8 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
   // ci: the point's cell (cell_of). kFarCells: how far along the track (and 2 cells across) a
   // neighbourhood with too few points borrows the lining.
   constexpr int kFarCells = 4;
+  // A turning cell's own plane needs this many points (three parameters and a spread).
+  constexpr int kOwnPlanePoints = 12;
   auto lining_at = [&](const envelope::ZonePoint& z, size_t ci) -> const Lining& {
     int32_t& slot = lining_slot[ci];
     if (slot >= 0) return linings[static_cast<size_t>(slot)];
@@ -243,6 +272,8 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     samples.clear();
     meds.clear();
     sigmas.clear();
+    bool all_plain = true;       // every cell of the neighbourhood one plain surface (surface_sigma_m)
+    bool plane_fitted = false;
     for (int ds = -1; ds <= 1; ++ds) {
       for (int du = -1; du <= 1; ++du) {
         const long c = cells.index(dir, a, sb + ds, ub + du);
@@ -252,6 +283,7 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
         if (u - u0 > 0.5 * perimeter) u -= perimeter;
         if (u0 - u > 0.5 * perimeter) u += perimeter;
         samples.push_back({st.s_m, u, st.median_m, true});
+        all_plain = all_plain && st.sigma_m <= cfg.surface_sigma_m;
         meds.push_back(st.median_m);
         sigmas.push_back(st.sigma_m);
       }
@@ -286,6 +318,7 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
         }
       }
       if (dropped == 0 || fit_plane(samples, s0, u0, &c0, &gs, &gu)) {
+        plane_fitted = true;
         l.c0_m = c0;
         l.ds = gs;
         l.du = gu;
@@ -299,10 +332,47 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
       }
     }
     // Is its own cell one plain surface? Where the lining turns within a cell (beyond an antenna's end)
-    // its spread is the turn's.
-    if (known(ci)) {
+    // its spread is the turn's. Far ahead a cell may hold too few points to tell: the plane through its
+    // neighbours stands for it where each of them is one plain surface (not beside a turn, whose cell
+    // tilts the plane).
+    if (!known(ci)) {
+      if (plane_fitted && all_plain) l.surface_bound_m = l.hi_m;
+    } else {
       const Stat& own = cell_stat(ci);
-      if (own.sigma_m <= cfg.surface_sigma_m) l.own_median_m = own.median_m;
+      if (own.sigma_m <= cfg.surface_sigma_m) {
+        l.surface_bound_m = own.median_m;
+      } else if (static_cast<int>(start[ci + 1] - start[ci]) >= kOwnPlanePoints) {
+        // It spreads beyond one plain surface: where the lining turns within it, its own points follow
+        // the turn, which the plane through its neighbours' medians cuts across (its near part stood
+        // 15 mm and more out of that plane, and far ahead a deep narrowing's edges were reported as
+        // raised objects and frames at their noise's near tail, 2 cm too near). Taken where a plane
+        // describes three quarters of its points at most surface_sigma_m off, and where it passes
+        // through the cell's middle as the neighbourhood's model does (the same surface, turning):
+        // not where a plate fills most of the cell, whose plane would make it the lining.
+        samples.clear();  // the neighbourhood's are done with
+        for (uint32_t k = start[ci]; k < start[ci + 1]; ++k) {
+          const auto& p = zone[member[k]];
+          samples.push_back({p.s_m, p.u_m, p.clearance_m, true});
+        }
+        double oc0, ods, odu, own_sigma_m;
+        const bool fitted = fit_own_plane(samples, own.s_m, own.u_m, &oc0, &ods, &odu, &own_sigma_m);
+        const size_t kept = static_cast<size_t>(std::count_if(samples.begin(), samples.end(), [](const Sample& x) { return x.used; }));
+        const bool same_surface = std::abs(oc0 - l.at(own.s_m, own.u_m)) <= std::max(3.0 * l.sigma_m, cfg.min_proud_m);
+        if (fitted && own_sigma_m <= cfg.surface_sigma_m && 4 * kept >= 3 * samples.size() && same_surface) {
+          const double around_sigma_m = l.sigma_m;
+          l = {oc0, ods, odu, own.s_m, own.u_m};
+          l.lo_m = INFINITY;
+          l.hi_m = -INFINITY;
+          for (const auto& x : samples) {
+            if (!x.used) continue;
+            l.lo_m = std::min(l.lo_m, x.c);
+            l.hi_m = std::max(l.hi_m, x.c);
+          }
+          l.sigma_m = std::max(own_sigma_m, around_sigma_m);
+          l.known = true;
+          l.surface_bound_m = l.hi_m;
+        }
+      }
     }
     return l;
   };
@@ -324,10 +394,10 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     if (l.u0_m - u > 0.5 * perimeter) u += perimeter;
     *lining_m = l.at(z.s_m, u);
     *sigma_m = l.sigma_m;
-    // The surface there: the model, never beyond its own cell's median. Beside a cell where the lining
-    // turns, the plane through the 3 x 3 medians is tilted by that cell's (6-16 mm beyond a plain cell's
-    // lining); on a ramp, the plane at the cell's near end is the nearer of the two.
-    if (std::isfinite(l.own_median_m)) *surface_m = std::min(*lining_m, l.own_median_m);
+    // The surface there: the model, never beyond its bound (Lining::surface_bound_m). Beside a cell
+    // where the lining turns, the plane through the 3 x 3 medians is tilted by that cell's (6-16 mm
+    // beyond a plain cell's lining); on a ramp, the plane at the cell's near end is the nearer of the two.
+    if (std::isfinite(l.surface_bound_m)) *surface_m = std::min(*lining_m, l.surface_bound_m);
     return true;
   };
   for (size_t i = 0; i < zone.size(); ++i) {

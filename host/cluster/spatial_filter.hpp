@@ -68,11 +68,13 @@ struct Candidate {
   float lining_clearance_m;  // the lining's distance to the watched contour at this point (model)
   float proud_m;             // how far it stands out of the lining
   float lining_sigma_m;      // spread of the lining's points there (range noise along its normal)
-  // Inside the inflated envelope and out of the modelled lining by less than a band seed, where its
-  // own cell is one plain surface (spread within surface_sigma_m), wherever the lining lies: the
-  // lining itself reaching in, whose distance here is surface_clearance_m, not this return's noisy one.
+  // Inside the inflated envelope and out of the modelled lining by less than a band seed, where the
+  // model is one plain surface (its own cell spreads within surface_sigma_m, or follows its own plane
+  // within it where the lining turns, or holds too few points among plain neighbours), wherever the
+  // lining lies: the lining itself reaching in, whose distance here is surface_clearance_m, not this
+  // return's noisy one.
   bool lining_surface = false;
-  float surface_clearance_m = 0;  // the lining's model here, never beyond its own cell's median (lining_surface)
+  float surface_clearance_m = 0;  // the lining's model here, never beyond its own cell's median or plane (lining_surface)
 };
 
 struct FilterResult {

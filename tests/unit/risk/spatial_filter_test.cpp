@@ -225,49 +225,74 @@ TEST(SpatialFilter, TheLiningInsideTheMarginStandsForItsModelWhereItIsOnePlainSu
   // The lining 10 mm from antenna 2, inside the 30 mm margin, 5-7 m ahead, with +-5 mm of noise, over
   // four cells across; in the fifth it turns away from the antenna, 10 -> 90 mm across the cell (as
   // beyond an antenna's end). On the plain lining a candidate stands for the lining's model (the
-  // features take the model's distance, not the noise's near tail); where the lining turns within a
-  // cell, the cell's median is no surface, and beside it the plane through the 3 x 3 cells is tilted
-  // by that median (16-29 mm where the lining is at 10 mm): there each point's own distance stands.
+  // features take the model's distance, not the noise's near tail). Where the lining turns within a
+  // cell, the cell's median is no surface; its own points follow the turn (the cell's own plane).
+  // Beside it the plane through the 3 x 3 cells is tilted by that median (16-29 mm where the lining
+  // is at 10 mm): never beyond its own cell's median. Far ahead a cell holds too few points to tell
+  // (here two cells of five points, 5.5-6 m ahead): the plane through its neighbours stands for it
+  // where each of them is one plain surface, and not beside the turning cell.
   const auto env_cfg = risk_test::demo_envelope();
   envelope::SweptEnvelope env(env_cfg);
   const double front = env_cfg.arm_front_x_m;
-  const double u0 = 0.3 * env.perimeter_m(2);
   const FilterConfig cfg;
+  // On a cell's edge across (the filter divides the perimeter into whole cells of about cell_across_m).
+  const double cell_m = env.perimeter_m(2) / std::lround(env.perimeter_m(2) / cfg.cell_across_m);
+  const double u0 = std::round(0.3 * env.perimeter_m(2) / cell_m) * cell_m;
   uint64_t state = 777;
   auto noise_m = [&state] {
     state = state * 6364136223846793005ULL + 1442695040888963407ULL;
     return static_cast<double>((state >> 33) % 1001) * 1e-5 - 0.005;  // +-5 mm
   };
-  auto turning = [&](double u) { return u >= u0 + 4 * cfg.cell_across_m; };
+  auto cell_across = [&](double u) { return static_cast<int>(std::floor((u - u0) / cell_m)); };
+  auto turning = [&](double u) { return cell_across(u) == 4; };
+  auto sparse = [&](double ahead, double u) { return ahead >= 5.5 && ahead < 6.0 && (cell_across(u) == 1 || cell_across(u) == 3); };
   std::vector<envelope::ZonePoint> zone;
   std::vector<double> lining_m;  // where the lining is, without the noise
-  for (double ahead = 5.0; ahead < 7.0; ahead += 0.02) {
-    for (double u = u0 + 0.005; u < u0 + 5 * cfg.cell_across_m; u += 0.01) {
-      const double across = (u - u0 - 4 * cfg.cell_across_m) / cfg.cell_across_m;  // 0 .. 1 in the fifth cell
+  int kept_sparse = 0;
+  for (int i = 0; i < 100; ++i) {
+    const double ahead = 5.01 + 0.02 * i;
+    for (int j = 0; u0 + 0.005 + 0.01 * j < u0 + 5 * cell_m; ++j) {
+      const double u = u0 + 0.005 + 0.01 * j;
+      const double noise = noise_m();
+      if (sparse(ahead, u) && (i % 5 != 0 || j % 10 != 5)) continue;  // five points in each
+      kept_sparse += sparse(ahead, u);
+      const double across = (u - u0 - 4 * cell_m) / cell_m;  // 0 .. 1 in the fifth cell
       lining_m.push_back(turning(u) ? 0.010 + 0.080 * across : 0.010);
       zone.push_back({static_cast<uint32_t>(zone.size()), 1, 2, 0, true, static_cast<float>(front + ahead), static_cast<float>(ahead),
-                      0.0f, 0.0f, static_cast<float>(lining_m.back() + noise_m()), static_cast<float>(u)});
+                      0.0f, 0.0f, static_cast<float>(lining_m.back() + noise), static_cast<float>(u)});
     }
   }
+  ASSERT_LT(kept_sparse, 2 * cfg.min_cell_points) << "each sparse cell holds fewer points than the model needs";
   const auto r = spatial_filter(zone, env, env_cfg.monitor_band_m, cfg);
-  int plain = 0, plain_surface = 0, turned = 0;
+  int plain = 0, plain_surface = 0, turned = 0, turned_surface = 0, sparse_plain = 0, sparse_plain_surface = 0, sparse_beside_turn_surface = 0;
   for (const auto& c : r.candidates) {
     if (!c.intrusion) continue;
     const auto& z = zone[c.zone_index];
+    const bool lone = sparse(z.ahead_m, z.u_m);
     turned += turning(z.u_m);
-    plain += !turning(z.u_m);
+    plain += !turning(z.u_m) && !lone;
+    sparse_plain += lone && cell_across(z.u_m) == 1;
     if (!c.lining_surface) continue;
-    plain_surface += !turning(z.u_m);
+    plain_surface += !turning(z.u_m) && !lone;
+    turned_surface += turning(z.u_m);
+    sparse_plain_surface += lone && cell_across(z.u_m) == 1;
+    sparse_beside_turn_surface += lone && cell_across(z.u_m) == 3;
     // Never beyond the lining (the safe side), and where it is plain, at it.
     const double truth_m = lining_m[c.zone_index];
     EXPECT_LE(c.surface_clearance_m, truth_m + 0.005) << z.ahead_m << " m ahead, " << z.u_m - u0 << " m across";
     if (!turning(z.u_m)) {
       EXPECT_NEAR(c.surface_clearance_m, truth_m, 0.005) << z.ahead_m << " m ahead, " << z.u_m - u0 << " m across";
+    } else {
+      EXPECT_NEAR(c.surface_clearance_m, truth_m, 0.005) << "the turn, " << z.u_m - u0 << " m across";
     }
   }
   EXPECT_GT(plain, 1000);
   EXPECT_GT(plain_surface, 0.9 * plain) << "the returns of the plain lining stand for its model";
   EXPECT_GT(turned, 20) << "the turning lining reaches inside the margin at the cell's near side";
+  EXPECT_GT(turned_surface, 0.9 * turned) << "the turning cell's own plane follows the turn";
+  EXPECT_GE(sparse_plain, 4);
+  EXPECT_EQ(sparse_plain_surface, sparse_plain) << "a sparse cell among plain ones stands for their plane";
+  EXPECT_EQ(sparse_beside_turn_surface, 0) << "not beside the turn, where the plane is tilted";
 }
 
 }  // namespace
