@@ -136,19 +136,22 @@ Eigen::Vector2d towards_envelope(const envelope::SweptEnvelope& env, const Eigen
 
 // The lining itself reaching into the envelope; see classify(). intruding: its seeds inside the
 // margin (all but lining_intrusion_share of them). Not proud of the local lining model,
-// or carried inside the margin only by the lining's noise (noise_only: every seed is lining_noise,
-// the spatial filter's mark for points out of a lining beyond the margin by less than a band seed
-// must). The second: a transition 42 mm from an antenna, its surface's 1 cm noise putting a scatter of
-// its points inside the 30 mm margin about 20 mm out of its model, was reported in hundreds of
-// fragments a cycle, each alone a bolt or, long along the track, a cable (16 % of its reports carried
-// its class). Every seed, not most: a bolt's blends with the lining near its foot are like the
+// or made only of the lining's noise (lining_only: every seed is lining_noise or a surface point,
+// the spatial filter's marks for points out of the lining's model by less than a band seed must,
+// where it lies beyond the margin or is one plain surface inside it). A transition 42 mm from an
+// antenna, its surface's 1 cm noise putting a scatter of its points inside the 30 mm margin about
+// 20 mm out of its model, was reported in hundreds of fragments a cycle, each alone a bolt or, long
+// along the track, a cable (16 % of its reports carried its class); far ahead a narrowing inside the
+// margin is a scatter of fragments of a few points, whose median stood 16-30 mm out of the lining
+// (its noise's near tail), reported as raised objects and frames 2 cm too near and held there by the
+// tracker. Every seed, not most: a bolt's blends with the lining near its foot are like the
 // lining's noise, and so are most of a cable's points when it lies near the margin (with "most" a
 // cable's reports kept their class 52 % of the time, against 87 %).
 // Not beside the arm's mast (actuator 0): the lining is a metre and more from it, no change of
 // cross-section comes that near without meeting the antennas first, and the filter's "lining" there
 // is whatever is there (the anchor's wires were reported as cross-section changes).
-bool lining_patch(bool intruding, double proud_median_m, bool noise_only, int actuator, const FeatureConfig& c) {
-  return intruding && (proud_median_m < c.lining_like_m || noise_only) && actuator != 0;
+bool lining_patch(bool intruding, double proud_median_m, bool lining_only, int actuator, const FeatureConfig& c) {
+  return intruding && (proud_median_m < c.lining_like_m || lining_only) && actuator != 0;
 }
 
 // patch: lining_patch() of the cluster.
@@ -221,6 +224,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   size_t lining_absent = 0;  // points beside faces looking away from the lining
   size_t seeds = 0, noise_seeds = 0;  // its seeds, and those only the lining's noise carried inside the margin
   size_t intrusion_seeds = 0;         // ... and those inside the margin
+  size_t lining_seeds = 0;            // ... and those within the lining's noise of its model (lining_noise or surface)
   bool surfaced = false;              // some of its points stand for the lining's model inside the margin (not lining_noise)
   std::array<int, 4> per_actuator{};
   std::vector<std::pair<float, Eigen::Vector2f>> section;  // (clearance, y z)
@@ -254,6 +258,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
       intrusion_seeds += cand.intrusion;
       ++seeds;
       noise_seeds += cand.lining_noise;
+      lining_seeds += cand.lining_noise || surface;
     }
     s_lo = std::min(s_lo, static_cast<double>(z.s_m));
     s_hi = std::max(s_hi, static_cast<double>(z.s_m));
@@ -324,7 +329,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   const bool on_lining = (!intruding || proud_median >= cfg.lining_like_m) && lining_modelled;
   VolumeEstimate shape;
   const bool noise_only = seeds > 0 && noise_seeds == seeds;
-  const bool patch = lining_patch(intruding, proud_median, noise_only, o.actuator, cfg);
+  const bool patch = lining_patch(intruding, proud_median, seeds > 0 && lining_seeds == seeds, o.actuator, cfg);
   o.noise_only = patch && noise_only;
   if (patch) {
     // A patch of the lining itself (a change of cross-section) has no volume of its own: the PCA box,

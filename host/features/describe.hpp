@@ -7,7 +7,8 @@
 //   anchor section      long along the track and leaving the lining (the wires rise to the anchor), one
 //                       wire or several side by side
 //   cross-section change the lining itself reaching into the envelope: not proud of the local lining
-//                       model, or only the lining's noise (every seed lining_noise, spatial_filter.hpp)
+//                       model, or only the lining's noise (every seed lining_noise or lining_surface,
+//                       spatial_filter.hpp)
 //   catenary frame      larger than a bracket (> compact_max_m), not long along the track
 //   raised object       compact, standing out of the lining (bolt, bracket, plate)
 // and then from context (classify_chains): fragments in a row along the track make a cable or an anchor

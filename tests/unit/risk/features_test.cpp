@@ -439,6 +439,54 @@ TEST(Class, TheLiningInsideTheMarginIsTheLiningThoughAFewOfItsSeedsStandOutInThe
   EXPECT_EQ(classify_with(0, 1.0), kLining);
 }
 
+// Far ahead a narrowing inside the margin is seen as a scatter of small fragments, and the few points
+// that fragments of its noise hold are its near tail: 16-30 mm out of the lining's model, less than a
+// band seed must stand out but more than the lining_like_m a fragment's median may. Every seed there
+// stands for the lining (lining_surface): the fragment is the lining, at the model's clearance. They
+// were raised objects and frames, reported 2 cm too near, and the tracker held that (sections_load).
+// Seeds standing out of the lining by more than a band seed (a bolt's top, three points) make it an object.
+TEST(Class, AFragmentOfOnlyTheLiningsNearNoiseTailInsideTheMarginIsTheLiningAtItsModel) {
+  const envelope::SweptEnvelope env(risk_test::demo_envelope());
+  std::vector<densify::DensePoint> map;
+  std::vector<envelope::ZonePoint> zone;
+  constexpr float kLining_m = -0.010f, kSigma_m = 0.012f;  // inside the 30 mm margin; a band seed stands 42 mm out
+  for (int i = 0; i < 10; ++i) {
+    const float x = 15.0f + 0.03f * static_cast<float>(i), y = 0.01f * static_cast<float>(i % 3), z = 7.80f;
+    densify::DensePoint d{};
+    d.xyz_m = Eigen::Vector3f(x, y, z);
+    map.push_back(d);
+    envelope::ZonePoint q{};
+    q.index = static_cast<uint32_t>(map.size() - 1);
+    q.direction = 1;
+    q.contour = 2;
+    q.s_m = x;
+    q.ahead_m = x - 0.75f;
+    q.y_m = y;
+    q.z_m = z;
+    zone.push_back(q);
+  }
+  auto describe_with = [&](bool bolt_top) {
+    std::vector<cluster::Candidate> cand;
+    cluster::Clusters clusters;
+    clusters.members.emplace_back();
+    for (uint32_t k = 0; k < zone.size(); ++k) {
+      const bool top = bolt_top && k >= 3 && k <= 5;
+      const float proud_m = top ? 0.060f : 0.016f + 0.0015f * static_cast<float>(k);
+      cand.push_back({k, true, true, false, false, 2, kLining_m - proud_m, kLining_m, proud_m, kSigma_m, !top, kLining_m});
+      zone[k].clearance_m = kLining_m - proud_m;
+      clusters.members[0].push_back(k);
+    }
+    const features::Context ctx{map, zone, cand, &env, 100.0, 0.0};
+    return describe(clusters, ctx, FeatureConfig{}, 1).at(0);
+  };
+  const Obstacle lining = describe_with(false);
+  EXPECT_EQ(lining.obstacle_class, kLining);
+  EXPECT_NEAR(lining.clearance_m, kLining_m, 0.005) << "the lining's model, not its noise's near tail (16-30 mm nearer)";
+  const Obstacle bolt = describe_with(true);
+  EXPECT_NE(bolt.obstacle_class, kLining) << "seeds standing out of the lining by more than a band seed";
+  EXPECT_LT(bolt.clearance_m, kLining_m - 0.05) << "its top counts";
+}
+
 TEST(Shadow, BlendedReturnsBeyondABoltJoinItAndEverythingElseStaysAsItWas) {
   // A bolt 100 mm proud at 120.00-120.03 m; 0.2 m beyond it a cluster of its blends (nearer the lining,
   // so less proud and further from the envelope); a second, taller bolt 0.3 m beyond; a cluster beyond
