@@ -24,10 +24,14 @@ struct Lining {
   bool known = false;
   bool absent = false;  // a face looking away from the lining: none within the window (Cells::faces_lining)
   // Where the model is one plain surface here, it is never taken beyond this (Candidate::lining_surface):
-  // its own cell's median, the highest median the plane went through where the cell holds too few
-  // points, or the top of the cell's own plane where the lining turns within it; INFINITY where the
-  // model is no plain surface.
+  // its own cell's median, or the highest median the plane went through where the cell holds too few
+  // points among plain neighbours; INFINITY where the model is no plain surface.
   double surface_bound_m = INFINITY;
+  // Where the lining turns within its own cell: the plane through that cell's own points, the surface
+  // there (an index into spatial_filter's own_planes; -1: none). What stands out of the lining is
+  // still judged against the neighbourhood's model: taking the own plane for that too dropped a frame's
+  // points near the lining from its clusters.
+  int32_t own_plane = -1;
   double at(double s_m, double u_m) const { return std::clamp(c0_m + ds * (s_m - s0_m) + du * (u_m - u0_m), lo_m, hi_m); }
 };
 
@@ -80,6 +84,17 @@ bool fit_own_plane(std::vector<Sample>& v, double s0, double u0, double* c0, dou
     for (auto& x : v) x.used = std::abs(x.c - (*c0 + *ds * (x.s - s0) + *du * (x.u - u0))) <= tol;
   }
   return true;
+}
+
+// A plane is never taken beyond the values it was fitted to: a model's [lo_m, hi_m].
+void bound_to_used(const std::vector<Sample>& v, Lining* l) {
+  l->lo_m = INFINITY;
+  l->hi_m = -INFINITY;
+  for (const auto& x : v) {
+    if (!x.used) continue;
+    l->lo_m = std::min(l->lo_m, x.c);
+    l->hi_m = std::max(l->hi_m, x.c);
+  }
 }
 
 // Dense cell index: (direction, watched contour, s bin, u bin).
@@ -245,6 +260,8 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
   std::vector<int32_t> lining_slot(n_cells, -1);
   std::vector<Lining> linings;
   linings.reserve(occupied);
+  std::vector<Lining> own_planes;  // Lining::own_plane
+  own_planes.reserve(occupied);
   std::vector<Sample> samples;
   std::vector<float> meds, sigmas;
   // ci: the point's cell (cell_of). kFarCells: how far along the track (and 2 cells across) a
@@ -322,13 +339,7 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
         l.c0_m = c0;
         l.ds = gs;
         l.du = gu;
-        l.lo_m = INFINITY;
-        l.hi_m = -INFINITY;
-        for (const auto& x : samples) {
-          if (!x.used) continue;
-          l.lo_m = std::min(l.lo_m, x.c);
-          l.hi_m = std::max(l.hi_m, x.c);
-        }
+        bound_to_used(samples, &l);
       }
     }
     // Is its own cell one plain surface? Where the lining turns within a cell (beyond an antenna's end)
@@ -345,10 +356,10 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
         // It spreads beyond one plain surface: where the lining turns within it, its own points follow
         // the turn, which the plane through its neighbours' medians cuts across (its near part stood
         // 15 mm and more out of that plane, and far ahead a deep narrowing's edges were reported as
-        // raised objects and frames at their noise's near tail, 2 cm too near). Taken where a plane
-        // describes three quarters of its points at most surface_sigma_m off, and where it passes
-        // through the cell's middle as the neighbourhood's model does (the same surface, turning):
-        // not where a plate fills most of the cell, whose plane would make it the lining.
+        // raised objects and frames at their noise's near tail, 2 cm too near). Its own plane is the
+        // surface there where it describes three quarters of its points at most surface_sigma_m off
+        // and passes through the cell's middle as the neighbourhood's model does (the same surface,
+        // turning): not where a plate fills most of the cell, whose plane would make it the lining.
         samples.clear();  // the neighbourhood's are done with
         for (uint32_t k = start[ci]; k < start[ci + 1]; ++k) {
           const auto& p = zone[member[k]];
@@ -359,18 +370,9 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
         const size_t kept = static_cast<size_t>(std::count_if(samples.begin(), samples.end(), [](const Sample& x) { return x.used; }));
         const bool same_surface = std::abs(oc0 - l.at(own.s_m, own.u_m)) <= std::max(3.0 * l.sigma_m, cfg.min_proud_m);
         if (fitted && own_sigma_m <= cfg.surface_sigma_m && 4 * kept >= 3 * samples.size() && same_surface) {
-          const double around_sigma_m = l.sigma_m;
-          l = {oc0, ods, odu, own.s_m, own.u_m};
-          l.lo_m = INFINITY;
-          l.hi_m = -INFINITY;
-          for (const auto& x : samples) {
-            if (!x.used) continue;
-            l.lo_m = std::min(l.lo_m, x.c);
-            l.hi_m = std::max(l.hi_m, x.c);
-          }
-          l.sigma_m = std::max(own_sigma_m, around_sigma_m);
-          l.known = true;
-          l.surface_bound_m = l.hi_m;
+          Lining& o = own_planes.emplace_back(Lining{oc0, ods, odu, own.s_m, own.u_m});
+          bound_to_used(samples, &o);
+          l.own_plane = static_cast<int32_t>(own_planes.size() - 1);
         }
       }
     }
@@ -381,12 +383,13 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
   // monitor contour (the lining between antennas) only what stands proud counts, up to the lining
   // window: nothing there can intrude, and the lining's distance to it is its own.
   const double band_edge = std::max(band_m, margin);
-  auto lining_of = [&](const envelope::ZonePoint& z, size_t ci, double* lining_m, double* sigma_m, bool* absent, double* surface_m) {
+  auto lining_of = [&](const envelope::ZonePoint& z, size_t ci, double* lining_m, double* sigma_m, bool* absent, double* surface_m, double* surface_model_m) {
     const Lining& l = lining_at(z, ci);
     *lining_m = cfg.nominal_gap_m;
     *sigma_m = cfg.fallback_sigma_m;
     *absent = l.absent;
     *surface_m = INFINITY;
+    *surface_model_m = INFINITY;
     if (!l.known) return false;
     double u = z.u_m;
     const double perimeter = cells.perimeter(z.contour);
@@ -394,19 +397,26 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     if (l.u0_m - u > 0.5 * perimeter) u += perimeter;
     *lining_m = l.at(z.s_m, u);
     *sigma_m = l.sigma_m;
-    // The surface there: the model, never beyond its bound (Lining::surface_bound_m). Beside a cell
-    // where the lining turns, the plane through the 3 x 3 medians is tilted by that cell's (6-16 mm
-    // beyond a plain cell's lining); on a ramp, the plane at the cell's near end is the nearer of the two.
-    if (std::isfinite(l.surface_bound_m)) *surface_m = std::min(*lining_m, l.surface_bound_m);
+    // The surface there (a point within a band seed of surface_model_m stands for surface_m): the
+    // model, never beyond its bound (Lining::surface_bound_m), or the cell's own plane where the
+    // lining turns within it. Beside a cell where the lining turns, the plane through the 3 x 3
+    // medians is tilted by that cell's (6-16 mm beyond a plain cell's lining); on a ramp, the plane at
+    // the cell's near end is the nearer of the two.
+    *surface_model_m = *lining_m;
+    if (l.own_plane >= 0) {
+      *surface_m = *surface_model_m = own_planes[static_cast<size_t>(l.own_plane)].at(z.s_m, u);
+    } else if (std::isfinite(l.surface_bound_m)) {
+      *surface_m = std::min(*lining_m, l.surface_bound_m);
+    }
     return true;
   };
   for (size_t i = 0; i < zone.size(); ++i) {
     const auto& z = zone[i];
     if (z.clearance_m >= cfg.lining_window_m) continue;
     const bool monitor = env.is_monitor(z.contour);
-    double lining_m, sigma_m, surface_m;
+    double lining_m, sigma_m, surface_m, surface_model_m;
     bool lining_absent;
-    const bool lining_known = lining_of(z, static_cast<size_t>(cell_of[i]), &lining_m, &sigma_m, &lining_absent, &surface_m);
+    const bool lining_known = lining_of(z, static_cast<size_t>(cell_of[i]), &lining_m, &sigma_m, &lining_absent, &surface_m, &surface_model_m);
     const double seed_proud = std::max(cfg.proud_sigmas * sigma_m, cfg.min_proud_m);
     const double grow_proud = std::min(seed_proud, std::max(cfg.grow_sigmas * sigma_m, cfg.min_grow_m));
     const double edge = monitor ? cfg.lining_window_m : band_edge;
@@ -447,7 +457,7 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     // What the decision needs: the clearance to the actuators' envelope (a monitor contour is not one).
     const auto real = monitor ? env.working().clearance({z.y_m, z.z_m}) : envelope::Clearance{distance, z.contour};
     const bool lining_noise = intrusion && lining_known && lining_m >= margin && proud < seed_proud;
-    const bool lining_surface = intrusion && lining_known && !lining_absent && std::isfinite(surface_m) && proud < seed_proud;
+    const bool lining_surface = intrusion && lining_known && !lining_absent && std::isfinite(surface_m) && surface_model_m - distance < seed_proud;
     r.candidates.push_back({static_cast<uint32_t>(i), seed, intrusion, lining_noise, lining_absent, static_cast<int8_t>(real.actuator),
                             static_cast<float>(real.plain_m), static_cast<float>(lining_m), static_cast<float>(proud),
                             static_cast<float>(sigma_m), lining_surface, static_cast<float>(lining_surface ? surface_m : lining_m)});

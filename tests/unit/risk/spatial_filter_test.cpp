@@ -277,14 +277,9 @@ TEST(SpatialFilter, TheLiningInsideTheMarginStandsForItsModelWhereItIsOnePlainSu
     turned_surface += turning(z.u_m);
     sparse_plain_surface += lone && cell_across(z.u_m) == 1;
     sparse_beside_turn_surface += lone && cell_across(z.u_m) == 3;
-    // Never beyond the lining (the safe side), and where it is plain, at it.
+    // At the lining, where it is plain and where it turns.
     const double truth_m = lining_m[c.zone_index];
-    EXPECT_LE(c.surface_clearance_m, truth_m + 0.005) << z.ahead_m << " m ahead, " << z.u_m - u0 << " m across";
-    if (!turning(z.u_m)) {
-      EXPECT_NEAR(c.surface_clearance_m, truth_m, 0.005) << z.ahead_m << " m ahead, " << z.u_m - u0 << " m across";
-    } else {
-      EXPECT_NEAR(c.surface_clearance_m, truth_m, 0.005) << "the turn, " << z.u_m - u0 << " m across";
-    }
+    EXPECT_NEAR(c.surface_clearance_m, truth_m, 0.005) << z.ahead_m << " m ahead, " << z.u_m - u0 << " m across";
   }
   EXPECT_GT(plain, 1000);
   EXPECT_GT(plain_surface, 0.9 * plain) << "the returns of the plain lining stand for its model";
