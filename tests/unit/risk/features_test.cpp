@@ -348,6 +348,23 @@ TEST(Class, WiresSideBySideRisingFromTheLiningAreAnAnchorSectionLevelOnesAreNot)
   }
 }
 
+// A point of the lining before antenna 2 (travelling forwards, the arm's front 0.75 m behind x = 0):
+// its map point and its zone entry, whose clearance the test sets.
+envelope::ZonePoint& add_point(std::vector<densify::DensePoint>& map, std::vector<envelope::ZonePoint>& zone, float x, float y, float z) {
+  densify::DensePoint d{};
+  d.xyz_m = Eigen::Vector3f(x, y, z);
+  map.push_back(d);
+  envelope::ZonePoint q{};
+  q.index = static_cast<uint32_t>(map.size() - 1);
+  q.direction = 1;
+  q.contour = 2;
+  q.s_m = x;
+  q.ahead_m = x - 0.75f;
+  q.y_m = y;
+  q.z_m = z;
+  return zone.emplace_back(q);
+}
+
 TEST(Class, TheLiningsNoiseInsideTheMarginIsTheLiningAndABoltOnItIsABolt) {
   // Antenna 2 raised by 55 mm (a section narrowed by 55 mm: a transition's surface 45-50 mm from it,
   // beyond the 30 mm margin). The lining's range noise carries a scatter of its points inside the
@@ -400,20 +417,7 @@ TEST(Class, TheLiningInsideTheMarginIsTheLiningThoughAFewOfItsSeedsStandOutInThe
   std::vector<envelope::ZonePoint> zone;
   for (int i = 0; i < 100; ++i) {
     for (int j = 0; j < 20; ++j) {
-      const float x = 8.0f + 0.02f * static_cast<float>(i), y = -0.1f + 0.01f * static_cast<float>(j), z = 7.80f;
-      densify::DensePoint d{};
-      d.xyz_m = Eigen::Vector3f(x, y, z);
-      map.push_back(d);
-      envelope::ZonePoint q{};
-      q.index = static_cast<uint32_t>(map.size() - 1);
-      q.direction = 1;
-      q.contour = 2;
-      q.s_m = x;
-      q.ahead_m = x - 0.75f;
-      q.y_m = y;
-      q.z_m = z;
-      q.clearance_m = 0.010f;
-      zone.push_back(q);
+      add_point(map, zone, 8.0f + 0.02f * static_cast<float>(i), -0.1f + 0.01f * static_cast<float>(j), 7.80f).clearance_m = 0.010f;
     }
   }
   auto classify_with = [&](int in_band, double share) {
@@ -451,19 +455,7 @@ TEST(Class, AFragmentOfOnlyTheLiningsNearNoiseTailInsideTheMarginIsTheLiningAtIt
   std::vector<envelope::ZonePoint> zone;
   constexpr float kLining_m = -0.010f, kSigma_m = 0.012f;  // inside the 30 mm margin; a band seed stands 42 mm out
   for (int i = 0; i < 10; ++i) {
-    const float x = 15.0f + 0.03f * static_cast<float>(i), y = 0.01f * static_cast<float>(i % 3), z = 7.80f;
-    densify::DensePoint d{};
-    d.xyz_m = Eigen::Vector3f(x, y, z);
-    map.push_back(d);
-    envelope::ZonePoint q{};
-    q.index = static_cast<uint32_t>(map.size() - 1);
-    q.direction = 1;
-    q.contour = 2;
-    q.s_m = x;
-    q.ahead_m = x - 0.75f;
-    q.y_m = y;
-    q.z_m = z;
-    zone.push_back(q);
+    add_point(map, zone, 15.0f + 0.03f * static_cast<float>(i), 0.01f * static_cast<float>(i % 3), 7.80f);
   }
   auto describe_with = [&](bool bolt_top) {
     std::vector<cluster::Candidate> cand;
