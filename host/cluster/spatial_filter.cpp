@@ -458,9 +458,11 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     const auto real = monitor ? env.working().clearance({z.y_m, z.z_m}) : envelope::Clearance{distance, z.contour};
     const bool lining_noise = intrusion && lining_known && lining_m >= margin && proud < seed_proud;
     const bool lining_surface = intrusion && lining_known && !lining_absent && std::isfinite(surface_m) && surface_model_m - distance < seed_proud;
+    const bool lining_inside = intrusion && lining_known && lining_m < margin && proud < seed_proud;
     r.candidates.push_back({static_cast<uint32_t>(i), seed, intrusion, lining_noise, lining_absent, static_cast<int8_t>(real.actuator),
                             static_cast<float>(real.plain_m), static_cast<float>(lining_m), static_cast<float>(proud),
-                            static_cast<float>(sigma_m), lining_surface, static_cast<float>(lining_surface ? surface_m : lining_m)});
+                            static_cast<float>(sigma_m), lining_surface, static_cast<float>(lining_surface ? surface_m : lining_m),
+                            lining_inside});
   }
   return r;
 }

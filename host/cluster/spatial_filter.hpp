@@ -75,6 +75,10 @@ struct Candidate {
   // return's noisy one.
   bool lining_surface = false;
   float surface_clearance_m = 0;  // the lining's model here, never beyond its own cell's median or plane (lining_surface)
+  // Inside the inflated envelope and out of a lining that itself lies inside it by less than a band
+  // seed: the lining reaching in, plain or not. The clustering links such points only among themselves
+  // (pipeline::detect_obstacles), so an object standing on that lining is a cluster of its own.
+  bool lining_inside = false;
 };
 
 struct FilterResult {

@@ -39,17 +39,49 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
   // 2. Spatial filter: inside the inflated envelope, or standing proud of the lining in the band
   // (seeds); standing out of the lining less clearly (support: an object's lower part).
   d.filter = cluster::spatial_filter(ws.zone, env, band_m, cfg.filter);
-  // 3. Clustering, in track coordinates (along the path, across it); a cluster needs seeds.
-  ws.cluster_points.clear();
-  ws.seeds.clear();
-  ws.scales.clear();
-  for (const auto& c : d.filter.candidates) {
-    const auto& z = ws.zone[c.zone_index];
-    ws.cluster_points.emplace_back(z.s_m, z.y_m, z.z_m);
-    ws.seeds.push_back(c.seed ? 1 : 0);
-    ws.scales.push_back(cluster::range_scale(cfg.cluster, z.ahead_m));
+  // 3. Clustering, in track coordinates (along the path, across it); a cluster needs seeds. A lining
+  // that itself lies inside the margin is linked only with itself (Candidate::lining_inside): every
+  // point of it there is a candidate, and an object standing on it was one cluster with the whole
+  // patch, whose clearance is the lining's, and was not reported (a 50 mm block on the lining 20 mm
+  // from antenna 2 added two points to 13,000). Beyond the margin the lining is no candidate, and such
+  // an object its own cluster with the blends near its foot that the lining's noise carries inside.
+  const auto& candidates = d.filter.candidates;
+  const bool apart = std::any_of(candidates.begin(), candidates.end(), [](const cluster::Candidate& c) { return c.lining_inside; });
+  auto gather = [&](auto&& take) {
+    ws.group.clear();
+    ws.cluster_points.clear();
+    ws.seeds.clear();
+    ws.scales.clear();
+    for (uint32_t k = 0; k < candidates.size(); ++k) {
+      const auto& c = candidates[k];
+      if (!take(c)) continue;
+      const auto& z = ws.zone[c.zone_index];
+      ws.group.push_back(k);
+      ws.cluster_points.emplace_back(z.s_m, z.y_m, z.z_m);
+      ws.seeds.push_back(c.seed ? 1 : 0);
+      ws.scales.push_back(cluster::range_scale(cfg.cluster, z.ahead_m));
+    }
+  };
+  cluster::Clusters clusters;
+  if (!apart) {
+    gather([](const cluster::Candidate&) { return true; });
+    clusters = cluster::euclidean_clusters(ws.cluster_points, cfg.cluster, ws.seeds, ws.scales, cfg.threads);
+  } else {
+    for (const bool inside : {false, true}) {
+      gather([inside](const cluster::Candidate& c) { return c.lining_inside == inside; });
+      cluster::Clusters part = cluster::euclidean_clusters(ws.cluster_points, cfg.cluster, ws.seeds, ws.scales, cfg.threads);
+      for (auto& members : part.members) {
+        for (uint32_t& m : members) m = ws.group[m];
+        clusters.members.push_back(std::move(members));
+      }
+    }
+    std::stable_sort(clusters.members.begin(), clusters.members.end(), [](const auto& x, const auto& y) { return x.size() > y.size(); });
+    clusters.label.assign(candidates.size(), -1);
+    for (size_t k = 0; k < clusters.members.size(); ++k) {
+      for (uint32_t m : clusters.members[k]) clusters.label[m] = static_cast<int32_t>(k);
+    }
+    gather([](const cluster::Candidate&) { return true; });  // merge_fragments takes every candidate's point
   }
-  cluster::Clusters clusters = cluster::euclidean_clusters(ws.cluster_points, cfg.cluster, ws.seeds, ws.scales, cfg.threads);
   cluster::merge_fragments(clusters, ws.cluster_points, cfg.cluster);
   d.clusters = static_cast<int>(clusters.members.size());
   // 4. Features of each cluster.

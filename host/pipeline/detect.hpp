@@ -47,6 +47,7 @@ struct DetectionWorkspace {
   std::vector<Eigen::Vector3f> cluster_points;
   std::vector<uint8_t> seeds;
   std::vector<float> scales;
+  std::vector<uint32_t> group;  // the candidates clustered together (Candidate::lining_inside or not)
   std::vector<Eigen::Vector2f> section;
 };
 

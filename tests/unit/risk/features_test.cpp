@@ -405,6 +405,45 @@ TEST(Class, TheLiningsNoiseInsideTheMarginIsTheLiningAndABoltOnItIsABolt) {
   EXPECT_GE(lining, 0.9 * patches) << lining << " of " << patches << " patches of the lining's noise are the lining";
 }
 
+// Antenna 2 raised by 80 mm: the lining 20 mm from it, inside the 30 mm margin, so every point of it
+// there is a candidate (the lining itself reaching in, a patch). A 40 x 40 mm block standing 50 mm out
+// of that lining 6 m ahead, 26 mm inside the antenna's plain contour, is an object of its own, at its
+// clearance: it had been one cluster with the 13,000 points of the patch, whose clearance is the
+// lining's, and was not reported at all. Without the block nothing but the lining is reported there.
+TEST(Class, AnObjectStandingOnALiningInsideTheMarginIsItsOwnObstacle) {
+  auto env_cfg = risk_test::demo_envelope();
+  for (auto& v : env_cfg.actuators[2].contour_m) v += Eigen::Vector2d(0.3906, 0.9205) * 0.080;
+  const envelope::SweptEnvelope env(env_cfg);
+  const double lining_z = 7.891, x0 = 6.0, proud_m = 0.050;
+  const double truth_m = env.working().clearance({0.0, lining_z - proud_m}).plain_m;
+  ASSERT_LT(truth_m, -0.02) << "the block reaches into the antenna's plain contour";
+  const pipeline::DetectionConfig cfg;
+  for (uint64_t seed = 1; seed <= 4; ++seed) {
+    for (const bool block : {true, false}) {
+      risk_test::SceneConfig scene;
+      scene.seed = seed;
+      if (block) scene.boxes.push_back({{x0, -0.02, lining_z - proud_m}, {x0 + 0.04, 0.02, lining_z + 0.02}});
+      pipeline::DetectionWorkspace ws;
+      const auto d = pipeline::detect_obstacles(risk_test::make_dense_map(scene), env, {1, 0.0}, 100.0, cfg, ws);
+      const Obstacle* object = nullptr;
+      int lining = 0;
+      for (const auto& o : d.obstacles) {
+        if (o.actuator != 2) continue;
+        lining += o.obstacle_class == kLining;
+        const bool there = std::abs(o.chainage_m - (100 + x0 + 0.02)) < 0.3 && std::abs(o.lateral_m) < 0.1;
+        if (there && o.obstacle_class != kLining && (!object || o.clearance_m < object->clearance_m)) object = &o;
+      }
+      EXPECT_GT(lining, 0) << "seed " << seed << ": the lining inside the margin is reported";
+      if (!block) {
+        EXPECT_FALSE(object) << "seed " << seed << ": without the block, " << object->points << " points there are an object";
+        continue;
+      }
+      ASSERT_TRUE(object) << "seed " << seed << ": the block is not reported";
+      EXPECT_NEAR(object->clearance_m, truth_m, 0.01) << "seed " << seed << ": " << object->points << " points";
+    }
+  }
+}
+
 // A deep transition's surface over a whole antenna's width near the arm: thousands of points inside
 // the margin, not proud of the lining, and a few in the band that stand out of it (the lining's
 // roughness and joints at its edges; 16 of 28,000 in a generated run). It is the lining, a change of
