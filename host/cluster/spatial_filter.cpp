@@ -69,9 +69,9 @@ bool fit_plane(const std::vector<Sample>& v, double s0, double u0, double* c0, d
 // changes 20-30 mm across a 0.10 m cell): a plane through the cell's own points, refitted without
 // those out of it by more than 2.5 spreads (a bolt's returns), and its residual spread. False when the
 // points do not span both directions or a plane does not describe them (a plate's edge across the
-// cell: two levels).
-bool fit_own_plane(std::vector<Sample>& v, double s0, double u0, double* c0, double* ds, double* du, double* sigma_m) {
-  std::vector<float> res;
+// cell: two levels). res: scratch for the residuals.
+bool fit_own_plane(std::vector<Sample>& v, double s0, double u0, double* c0, double* ds, double* du, double* sigma_m,
+                   std::vector<float>& res) {
   for (int pass = 0; pass < 2; ++pass) {
     if (!fit_plane(v, s0, u0, c0, ds, du)) return false;
     res.clear();
@@ -360,13 +360,13 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
         // surface there where it describes three quarters of its points at most surface_sigma_m off
         // and passes through the cell's middle as the neighbourhood's model does (the same surface,
         // turning): not where a plate fills most of the cell, whose plane would make it the lining.
-        samples.clear();  // the neighbourhood's are done with
+        samples.clear();  // the neighbourhood's are done with (and its spreads, the residuals' scratch)
         for (uint32_t k = start[ci]; k < start[ci + 1]; ++k) {
           const auto& p = zone[member[k]];
           samples.push_back({p.s_m, p.u_m, p.clearance_m, true});
         }
         double oc0, ods, odu, own_sigma_m;
-        const bool fitted = fit_own_plane(samples, own.s_m, own.u_m, &oc0, &ods, &odu, &own_sigma_m);
+        const bool fitted = fit_own_plane(samples, own.s_m, own.u_m, &oc0, &ods, &odu, &own_sigma_m, sigmas);
         const size_t kept = static_cast<size_t>(std::count_if(samples.begin(), samples.end(), [](const Sample& x) { return x.used; }));
         const bool same_surface = std::abs(oc0 - l.at(own.s_m, own.u_m)) <= std::max(3.0 * l.sigma_m, cfg.min_proud_m);
         if (fitted && own_sigma_m <= cfg.surface_sigma_m && 4 * kept >= 3 * samples.size() && same_surface) {

@@ -10,6 +10,41 @@ double watch_distance_m(const envelope::EnvelopeConfig& envelope, const Detectio
   return std::max({envelope.monitor_band_m, envelope.margin_m, config.filter.lining_window_m});
 }
 
+namespace {
+
+// The candidates' clusters (ws.cluster_points, seeds and scales hold every candidate's), those of a
+// lining inside the margin (Candidate::lining_inside) and the rest each among themselves; members are
+// candidate indices, largest cluster first, as euclidean_clusters gives them.
+cluster::Clusters clusters_apart(const std::vector<cluster::Candidate>& candidates, const DetectionConfig& cfg, DetectionWorkspace& ws) {
+  cluster::Clusters clusters;
+  for (const bool inside : {false, true}) {
+    ws.group.clear();
+    ws.group_points.clear();
+    ws.group_seeds.clear();
+    ws.group_scales.clear();
+    for (uint32_t k = 0; k < candidates.size(); ++k) {
+      if (candidates[k].lining_inside != inside) continue;
+      ws.group.push_back(k);
+      ws.group_points.push_back(ws.cluster_points[k]);
+      ws.group_seeds.push_back(ws.seeds[k]);
+      ws.group_scales.push_back(ws.scales[k]);
+    }
+    cluster::Clusters part = cluster::euclidean_clusters(ws.group_points, cfg.cluster, ws.group_seeds, ws.group_scales, cfg.threads);
+    for (auto& members : part.members) {
+      for (uint32_t& m : members) m = ws.group[m];
+      clusters.members.push_back(std::move(members));
+    }
+  }
+  std::stable_sort(clusters.members.begin(), clusters.members.end(), [](const auto& x, const auto& y) { return x.size() > y.size(); });
+  clusters.label.assign(candidates.size(), -1);
+  for (size_t k = 0; k < clusters.members.size(); ++k) {
+    for (uint32_t m : clusters.members[k]) clusters.label[m] = static_cast<int32_t>(k);
+  }
+  return clusters;
+}
+
+}  // namespace
+
 Detection detect_obstacles(std::span<const densify::DensePoint> map, const envelope::SweptEnvelope& env,
                            const envelope::PathPrediction& path, double chainage_m, const DetectionConfig& cfg,
                            DetectionWorkspace& ws) {
@@ -45,43 +80,20 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
   // patch, whose clearance is the lining's, and was not reported (a 50 mm block on the lining 20 mm
   // from antenna 2 added two points to 13,000). Beyond the margin the lining is no candidate, and such
   // an object its own cluster with the blends near its foot that the lining's noise carries inside.
-  const auto& candidates = d.filter.candidates;
-  const bool apart = std::any_of(candidates.begin(), candidates.end(), [](const cluster::Candidate& c) { return c.lining_inside; });
-  auto gather = [&](auto&& take) {
-    ws.group.clear();
-    ws.cluster_points.clear();
-    ws.seeds.clear();
-    ws.scales.clear();
-    for (uint32_t k = 0; k < candidates.size(); ++k) {
-      const auto& c = candidates[k];
-      if (!take(c)) continue;
-      const auto& z = ws.zone[c.zone_index];
-      ws.group.push_back(k);
-      ws.cluster_points.emplace_back(z.s_m, z.y_m, z.z_m);
-      ws.seeds.push_back(c.seed ? 1 : 0);
-      ws.scales.push_back(cluster::range_scale(cfg.cluster, z.ahead_m));
-    }
-  };
-  cluster::Clusters clusters;
-  if (!apart) {
-    gather([](const cluster::Candidate&) { return true; });
-    clusters = cluster::euclidean_clusters(ws.cluster_points, cfg.cluster, ws.seeds, ws.scales, cfg.threads);
-  } else {
-    for (const bool inside : {false, true}) {
-      gather([inside](const cluster::Candidate& c) { return c.lining_inside == inside; });
-      cluster::Clusters part = cluster::euclidean_clusters(ws.cluster_points, cfg.cluster, ws.seeds, ws.scales, cfg.threads);
-      for (auto& members : part.members) {
-        for (uint32_t& m : members) m = ws.group[m];
-        clusters.members.push_back(std::move(members));
-      }
-    }
-    std::stable_sort(clusters.members.begin(), clusters.members.end(), [](const auto& x, const auto& y) { return x.size() > y.size(); });
-    clusters.label.assign(candidates.size(), -1);
-    for (size_t k = 0; k < clusters.members.size(); ++k) {
-      for (uint32_t m : clusters.members[k]) clusters.label[m] = static_cast<int32_t>(k);
-    }
-    gather([](const cluster::Candidate&) { return true; });  // merge_fragments takes every candidate's point
+  ws.cluster_points.clear();
+  ws.seeds.clear();
+  ws.scales.clear();
+  for (const auto& c : d.filter.candidates) {
+    const auto& z = ws.zone[c.zone_index];
+    ws.cluster_points.emplace_back(z.s_m, z.y_m, z.z_m);
+    ws.seeds.push_back(c.seed ? 1 : 0);
+    ws.scales.push_back(cluster::range_scale(cfg.cluster, z.ahead_m));
   }
+  const auto& candidates = d.filter.candidates;
+  cluster::Clusters clusters =
+      std::any_of(candidates.begin(), candidates.end(), [](const cluster::Candidate& c) { return c.lining_inside; })
+          ? clusters_apart(candidates, cfg, ws)
+          : cluster::euclidean_clusters(ws.cluster_points, cfg.cluster, ws.seeds, ws.scales, cfg.threads);
   cluster::merge_fragments(clusters, ws.cluster_points, cfg.cluster);
   d.clusters = static_cast<int>(clusters.members.size());
   // 4. Features of each cluster.

@@ -47,7 +47,11 @@ struct DetectionWorkspace {
   std::vector<Eigen::Vector3f> cluster_points;
   std::vector<uint8_t> seeds;
   std::vector<float> scales;
-  std::vector<uint32_t> group;  // the candidates clustered together (Candidate::lining_inside or not)
+  // The candidates clustered together (Candidate::lining_inside or not), and their points, seeds, scales.
+  std::vector<uint32_t> group;
+  std::vector<Eigen::Vector3f> group_points;
+  std::vector<uint8_t> group_seeds;
+  std::vector<float> group_scales;
   std::vector<Eigen::Vector2f> section;
 };
 
