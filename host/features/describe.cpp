@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <unordered_set>
@@ -17,11 +18,13 @@
 namespace tg::features {
 namespace {
 
-// The k-th smallest value, k = max(rank, quantile * n): one noisy point must not set the clearance.
+// The rank a robust low quantile of n values takes: max(rank, quantile * n), at most n - 1.
+size_t robust_rank(size_t n, double quantile, int rank) {
+  return std::min(n - 1, std::max(static_cast<size_t>(std::max(0, rank)), static_cast<size_t>(quantile * static_cast<double>(n))));
+}
+// The k-th smallest value, k = robust_rank: one noisy point must not set the clearance.
 double low_quantile(std::vector<double>& v, double quantile, int rank) {
-  const size_t k = std::min(v.size() - 1, std::max(static_cast<size_t>(std::max(0, rank)),
-                                                   static_cast<size_t>(quantile * static_cast<double>(v.size()))));
-  return kth_smallest(std::span<double>(v), k);
+  return kth_smallest(std::span<double>(v), robust_rank(v.size(), quantile, rank));
 }
 
 double median(std::vector<double> v) { return kth_smallest(std::span<double>(v), v.size() / 2); }
@@ -58,6 +61,7 @@ double quantile(std::vector<double> v, double q) {
 // Its volume follows from the same measures: height (to its top) x width across x that thickness,
 // x pi / 4 for a round footprint. The box of the points instead takes the blended returns' spread
 // along the track for its thickness (several times a bolt's) and the watched part for its height.
+constexpr double kBlendWidth = 0.03;
 struct CompactShape {
   double along_m, normal_m;               // centre minus the points' mean: along the track (ahead), out of the lining
   double height_m, across_m, thickness_m;  // its extents: out of the lining, across, along the track
@@ -74,7 +78,7 @@ CompactShape compact_shape(const std::vector<double>& ahead_m, const std::vector
   for (double p : proud_m) mean_proud += p;
   mean_ahead /= static_cast<double>(ahead_m.size());
   mean_proud /= static_cast<double>(proud_m.size());
-  constexpr double kBlendWidth = 0.03, kTopQuantile = 0.9;
+  constexpr double kTopQuantile = 0.9;
   constexpr double kRoundCurve = 0.085;  // half the curve of a round face (above), in widths
   if (width_m >= kBlendWidth) {
     // Pure echoes, from its face (the beams meet it nearly head-on) and its top (at a grazing angle,
@@ -123,6 +127,18 @@ CompactShape compact_shape(const std::vector<double>& ahead_m, const std::vector
 }
 
 constexpr double kPi = 3.14159265358979323846;
+
+// A thin object (a bolt, a screw) is seen as a few points scattered over the part of it that the
+// zone watches, up to its top, and few beams meet that top: 10 m ahead a 5 mm bolt collects about one
+// point per 10-frame window, and the tip of a 10 mm bolt 100 mm proud was 20-40 mm nearer the antenna
+// than the nearest of its points (its clearance 23 mm on the unsafe side in the median cycle). For n
+// points spread evenly over its height, the k-th nearest (0 = the nearest) lies (k + 1) / (n + 1) of
+// that height from its top, and the spread from it to the farthest (n - k - 1) / (n + 1) of it: the
+// top's unbiased estimate is the k-th nearest's clearance less (k + 1) / (n - k - 1) of that spread
+// (for k = 0 the minimum-variance unbiased estimate of a uniform distribution's end). n > k + 1.
+double sampled_tip(double kth_nearest_m, double spread_m, size_t n, size_t k) {
+  return kth_nearest_m - static_cast<double>(k + 1) * spread_m / static_cast<double>(n - k - 1);
+}
 
 // Unit normal of the lining at a cross-section point, pointing towards the watched contours: minus the
 // gradient of their signed distance (finite differences).
@@ -201,12 +217,12 @@ namespace {
 // One worker's buffers, reused from cluster to cluster.
 struct Scratch {
   std::vector<Eigen::Vector3d> xyz;
-  std::vector<double> clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of;
+  std::vector<double> clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of, top;
   std::vector<Eigen::Vector2f> section_yz;
 };
 
 Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, const FeatureConfig& cfg, Scratch& scratch) {
-  auto& [xyz, clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of, section_yz] = scratch;
+  auto& [xyz, clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of, top, section_yz] = scratch;
   Obstacle o;
   o.points = static_cast<int>(members.size());
   xyz.clear();
@@ -362,6 +378,26 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     for (const auto& p : xyz) across_of.push_back(p.dot(across_dir));
     const CompactShape d = compact_shape(ahead_of, proud, across_of, noise_m, cfg.front_quantile);
     o.volume_m3 = d.height_m * d.across_m * d.thickness_m * (d.round.value_or(shape.round) ? kPi / 4 : 1.0);
+    // A thin object's nearest part is its top, which few beams meet (sampled_tip). Taken once its class
+    // is final (extend_thin_tops): a fragment of a cable or a wire is a thin "raised object" here. The
+    // k-th nearest point (the clearance's own rank) and the spread of the heights from the k-th highest
+    // down: one stray point sets neither (a return 30 mm out of the lining beside two at its noise
+    // became a notice 40 mm from an antenna). Not where that point already lies deeper inside the
+    // plain envelope than the margin: alarmed whatever its tip, and there the "thin object" was the
+    // converging wires near an anchor (3 points spread over 24 cm, a tip 20 cm nearer still).
+    const size_t k = robust_rank(section.size(), cfg.clearance_quantile, cfg.clearance_rank);
+    if (d.across_m < kBlendWidth && section.size() >= k + 3) {
+      std::nth_element(section.begin(), section.begin() + static_cast<std::ptrdiff_t>(k), section.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+      const auto& [kth_m, kth_yz] = section[k];
+      if (kth_m >= -ctx.envelope->margin_m()) {
+        top.assign(proud.begin(), proud.end());
+        std::nth_element(top.begin(), top.begin() + static_cast<std::ptrdiff_t>(k), top.end(), std::greater<>());
+        const double spread_m = top[k] - *std::min_element(top.begin() + static_cast<std::ptrdiff_t>(k), top.end());
+        o.tip_clearance_m = sampled_tip(kth_m, spread_m, section.size(), k);
+        o.tip_yz_m = kth_yz + static_cast<float>(kth_m - o.tip_clearance_m) * n_yz.cast<float>();
+      }
+    }
     // Ahead is along the direction of travel; the path's heading turns it on a curve.
     const Eigen::Vector3d forward = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d(o.direction, 0, 0);
     o.centroid_m += d.along_m * forward + d.normal_m * normal;
@@ -639,6 +675,18 @@ void absorb_strays(std::vector<Obstacle>& obs, int stray_points, double reach_m)
     }
   }
   remove_gone(obs, gone);
+}
+
+void extend_thin_tops(std::vector<Obstacle>& obs) {
+  for (auto& o : obs) {
+    if (o.obstacle_class != tg::obstacle::CLASS_RAISED_OBJECT || !(o.tip_clearance_m < o.clearance_m)) continue;
+    const double deeper_m = o.clearance_m - o.tip_clearance_m;
+    o.clearance_m = o.tip_clearance_m;
+    o.clearance_now_m -= deeper_m;
+    o.height_m += deeper_m;
+    o.profile_yz_m.push_back(o.tip_yz_m);
+    std::rotate(o.profile_yz_m.begin(), o.profile_yz_m.end() - 1, o.profile_yz_m.end());  // first: nearest
+  }
 }
 
 void absorb_blend_shadows(std::vector<Obstacle>& obs, double reach_m) {

@@ -109,6 +109,18 @@ void absorb_blend_shadows(std::vector<Obstacle>& obstacles, double shadow_reach_
 // every point it had before. In place, order kept.
 void absorb_strays(std::vector<Obstacle>& obstacles, int stray_points, double stray_reach_m);
 
+// A thin raised object's nearest part is its top, which few beams meet: the nearest of its points
+// lies short of it, and its clearance (a low quantile of its points') was on the unsafe side by 23-29
+// mm in the median cycle for 5-10 mm bolts. describe() estimates that top from the spread of the
+// points' heights (describe.cpp, sampled_tip; for objects narrower than the beams' footprint, of at
+// least clearance_rank + 2 points, whose robust nearest point is no deeper inside the plain envelope
+// than the margin). A raised object whose top so estimated lies nearer than its clearance takes it
+// once its class is final (classify_chains has run: a cable's or a wire's fragments are thin "raised
+// objects" until then, and took 2-3 mm too near): its clearances (at the working position, at the
+// arm's pose) and its height move by the difference, and the top joins its profile (first), so that
+// the decision plans against it. In place, order kept.
+void extend_thin_tops(std::vector<Obstacle>& obstacles);
+
 // A change of cross-section near the margin is seen as a scatter of patches of the lining, each a
 // cluster of its own: on a generated run (seed 505) a transition 25 mm inside the margin was 750
 // obstacles a cycle, the decision planned a retraction for hundreds of distinct sets of them, and a

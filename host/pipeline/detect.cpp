@@ -102,6 +102,7 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
   features::absorb_blend_shadows(d.obstacles, cfg.features.shadow_reach_m);
   features::classify_chains(d.obstacles, cfg.features);
   features::absorb_strays(d.obstacles, cfg.features.stray_points, cfg.features.stray_reach_m);
+  features::extend_thin_tops(d.obstacles);
   features::merge_lining_patches(d.obstacles, cfg.features);
   // 5. Blockers: clusters in the retraction corridors (noise-free by the same clustering).
   ws.cluster_points.clear();

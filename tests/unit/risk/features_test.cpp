@@ -518,6 +518,90 @@ TEST(Class, AFragmentOfOnlyTheLiningsNearNoiseTailInsideTheMarginIsTheLiningAtIt
   EXPECT_LT(bolt.clearance_m, kLining_m - 0.05) << "its top counts";
 }
 
+// A thin bolt standing on the lining above antenna 2, 6 m ahead, of which the zone holds points spread
+// evenly over its height but none at its top (few beams meet a thin object's tip): the nearest of
+// them lies 12 mm short of it, the second nearest (the clearance's rank) 24 mm. Points are made
+// directly, with the envelope's exact clearances. tip_m: the top's distance out of the lining.
+struct ThinBolt {
+  std::vector<densify::DensePoint> map;
+  std::vector<envelope::ZonePoint> zone;
+  std::vector<cluster::Candidate> candidates;
+  cluster::Clusters clusters;
+  double lining_m = 0, tip_clearance_m = 0;
+};
+ThinBolt thin_bolt(const envelope::SweptEnvelope& env, const std::vector<double>& proud_of_points_m, double tip_m) {
+  ThinBolt b;
+  const double lining_z = 7.891;
+  b.lining_m = env.working().clearance({0.0, lining_z}).plain_m;
+  b.tip_clearance_m = env.working().clearance({0.0, lining_z - tip_m}).plain_m;
+  b.clusters.members.emplace_back();
+  for (size_t i = 0; i < proud_of_points_m.size(); ++i) {
+    const auto y = static_cast<float>(0.002 * static_cast<double>(i % 3) - 0.002);
+    const auto z = static_cast<float>(lining_z - proud_of_points_m[i]);
+    auto& q = add_point(b.map, b.zone, 6.75f + 0.003f * static_cast<float>(i % 2), y, z);
+    const double clearance = env.working().clearance({y, z}).plain_m;
+    q.clearance_m = static_cast<float>(clearance);
+    const auto k = static_cast<uint32_t>(b.zone.size() - 1);
+    b.candidates.push_back({k, true, clearance < env.margin_m(), false, false, 2, static_cast<float>(clearance), static_cast<float>(b.lining_m),
+                            static_cast<float>(b.lining_m - clearance), 0.010f, false, static_cast<float>(b.lining_m), false});
+    b.clusters.members[0].push_back(k);
+  }
+  return b;
+}
+
+TEST(Tip, AThinBoltsTopBeyondItsPointsIsItsClearanceOnceItIsARaisedObject) {
+  const envelope::SweptEnvelope env(risk_test::demo_envelope());
+  // 100 mm out of the lining, touching the antenna's face; six points 12-72 mm below its top.
+  const ThinBolt b = thin_bolt(env, {0.088, 0.076, 0.064, 0.052, 0.040, 0.028}, 0.100);
+  const Context ctx{b.map, b.zone, b.candidates, &env, 100.0, 0.0};
+  const std::vector<Obstacle> described = describe(b.clusters, ctx, FeatureConfig{}, 1);
+  ASSERT_EQ(described.size(), 1u);
+  ASSERT_EQ(described[0].obstacle_class, kRaised);
+  EXPECT_GT(described[0].clearance_m - b.tip_clearance_m, 0.02) << "its points' own clearance lies short of its top";
+
+  std::vector<Obstacle> obs = described;
+  extend_thin_tops(obs);
+  const Obstacle& bolt = obs[0];
+  EXPECT_NEAR(bolt.clearance_m, b.tip_clearance_m, 0.005) << "the top estimated from the points' spread";
+  const double deeper_m = described[0].clearance_m - bolt.clearance_m;
+  EXPECT_NEAR(bolt.clearance_now_m, described[0].clearance_now_m - deeper_m, 1e-9);
+  EXPECT_NEAR(bolt.height_m, described[0].height_m + deeper_m, 1e-9);
+  // The top leads its profile, where its clearance says: the decision plans against it.
+  ASSERT_EQ(bolt.profile_yz_m.size(), described[0].profile_yz_m.size() + 1);
+  EXPECT_NEAR(env.working().clearance(bolt.profile_yz_m.front().cast<double>()).plain_m, bolt.clearance_m, 0.003);
+  EXPECT_EQ(bolt.profile_yz_m.back(), described[0].profile_yz_m.back());
+
+  // A fragment of a cable is a thin "raised object" until classify_chains: as a cable it stays as seen.
+  std::vector<Obstacle> cable = described;
+  cable[0].obstacle_class = kCable;
+  extend_thin_tops(cable);
+  EXPECT_EQ(cable[0].clearance_m, described[0].clearance_m);
+  EXPECT_EQ(cable[0].profile_yz_m, described[0].profile_yz_m);
+}
+
+TEST(Tip, OneStrayReturnOutOfTheLiningDoesNotSetATop) {
+  // Three returns at the lining's noise, 20-24 mm out of it, and one 60 mm out (a stray, as beside a
+  // bolt's foot): the clearance's rank leaves the stray out, and so does the spread the top is
+  // estimated from; it moves by twice the noise's own spread at most, and never to the stray.
+  const envelope::SweptEnvelope env(risk_test::demo_envelope());
+  const ThinBolt b = thin_bolt(env, {0.060, 0.024, 0.022, 0.020}, 0.060);
+  const Context ctx{b.map, b.zone, b.candidates, &env, 100.0, 0.0};
+  std::vector<Obstacle> obs = describe(b.clusters, ctx, FeatureConfig{}, 1);
+  ASSERT_EQ(obs.size(), 1u);
+  ASSERT_EQ(obs[0].obstacle_class, kRaised);
+  std::vector<double> clearance, proud;
+  for (const auto& c : b.candidates) clearance.push_back(c.clearance_m), proud.push_back(c.proud_m);
+  std::sort(clearance.begin(), clearance.end());
+  std::sort(proud.begin(), proud.end());
+  const double seen_m = obs[0].clearance_m;
+  EXPECT_NEAR(seen_m, clearance[1], 1e-6) << "the second nearest";
+  extend_thin_tops(obs);
+  const double noise_spread_m = proud[2] - proud[0];  // the three at the noise
+  EXPECT_LT(noise_spread_m, 0.005);
+  EXPECT_LE(seen_m - obs[0].clearance_m, 2 * noise_spread_m + 1e-6);
+  EXPECT_GT(obs[0].clearance_m, clearance[0] + 0.02) << "nowhere near the stray's";
+}
+
 TEST(Shadow, BlendedReturnsBeyondABoltJoinItAndEverythingElseStaysAsItWas) {
   // A bolt 100 mm proud at 120.00-120.03 m; 0.2 m beyond it a cluster of its blends (nearer the lining,
   // so less proud and further from the envelope); a second, taller bolt 0.3 m beyond; a cluster beyond
