@@ -395,7 +395,8 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
         std::nth_element(top.begin(), top.begin() + static_cast<std::ptrdiff_t>(k), top.end(), std::greater<>());
         const double spread_m = top[k] - *std::min_element(top.begin() + static_cast<std::ptrdiff_t>(k), top.end());
         o.tip_clearance_m = sampled_tip(kth_m, spread_m, section.size(), k);
-        o.tip_yz_m = kth_yz + static_cast<float>(kth_m - o.tip_clearance_m) * n_yz.cast<float>();
+        o.tip_normal_yz = n_yz.cast<float>();
+        o.tip_yz_m = kth_yz + static_cast<float>(kth_m - o.tip_clearance_m) * o.tip_normal_yz;
       }
     }
     // Ahead is along the direction of travel; the path's heading turns it on a curve.
@@ -684,6 +685,13 @@ void extend_thin_tops(std::vector<Obstacle>& obs) {
     o.clearance_m = o.tip_clearance_m;
     o.clearance_now_m -= deeper_m;
     o.height_m += deeper_m;
+    // Its volume's centre is half its height out of the lining (describe.cpp, compact_shape). The
+    // normal is the cross-section's: the path's heading turns it by less than a hundredth of a radian
+    // 20 m ahead on a 5000 m curve, a hundredth of a millimetre here.
+    const Eigen::Vector2d half_m = 0.5 * deeper_m * o.tip_normal_yz.cast<double>();
+    o.centroid_m += Eigen::Vector3d(0, half_m.x(), half_m.y());
+    o.lateral_m += half_m.x();
+    o.vertical_m += half_m.y();
     o.profile_yz_m.push_back(o.tip_yz_m);
     std::rotate(o.profile_yz_m.begin(), o.profile_yz_m.end() - 1, o.profile_yz_m.end());  // first: nearest
   }

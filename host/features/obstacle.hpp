@@ -44,10 +44,12 @@ struct Obstacle {
   double chainage_near_m = 0;          // track span of the obstacle
   double chainage_far_m = 0;
   double chainage_m = 0;               // of its centroid (track-fixed, as lateral_m and vertical_m)
-  // A thin object's clearance at its top as its sampling puts it (describe.cpp, sampled_tip), and where
-  // in the cross-section: taken by extend_thin_tops once its class is final. NaN: not estimated.
+  // A thin object's clearance at its top as its sampling puts it (describe.cpp, sampled_tip), where in
+  // the cross-section, and the lining's normal there (unit, out of the lining, track y z): taken by
+  // extend_thin_tops once its class is final. NaN: not estimated.
   double tip_clearance_m = NAN;
   Eigen::Vector2f tip_yz_m = Eigen::Vector2f::Zero();
+  Eigen::Vector2f tip_normal_yz = Eigen::Vector2f::Zero();
   int8_t risk_level = 0;               // tg::obstacle::RISK_*, set by the decision
   // Its cross-section (track y, z) where the arm will meet it: the points nearest the envelope and a
   // spread of the others (at most a few dozen). The decision poses the contours against it to find a

@@ -566,6 +566,11 @@ TEST(Tip, AThinBoltsTopBeyondItsPointsIsItsClearanceOnceItIsARaisedObject) {
   const double deeper_m = described[0].clearance_m - bolt.clearance_m;
   EXPECT_NEAR(bolt.clearance_now_m, described[0].clearance_now_m - deeper_m, 1e-9);
   EXPECT_NEAR(bolt.height_m, described[0].height_m + deeper_m, 1e-9);
+  // Its centre half its height out of the lining: out along the lining's normal by half the difference.
+  const Eigen::Vector2d moved(bolt.lateral_m - described[0].lateral_m, bolt.vertical_m - described[0].vertical_m);
+  EXPECT_NEAR(moved.dot(bolt.tip_normal_yz.cast<double>()), 0.5 * deeper_m, 1e-6);
+  EXPECT_NEAR(moved.norm(), 0.5 * deeper_m, 1e-6);
+  EXPECT_NEAR((bolt.centroid_m - described[0].centroid_m).norm(), 0.5 * deeper_m, 1e-6);
   // The top leads its profile, where its clearance says: the decision plans against it.
   ASSERT_EQ(bolt.profile_yz_m.size(), described[0].profile_yz_m.size() + 1);
   EXPECT_NEAR(env.working().clearance(bolt.profile_yz_m.front().cast<double>()).plain_m, bolt.clearance_m, 0.003);
