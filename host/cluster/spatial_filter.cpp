@@ -462,7 +462,7 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     r.candidates.push_back({static_cast<uint32_t>(i), seed, intrusion, lining_noise, lining_absent, static_cast<int8_t>(real.actuator),
                             static_cast<float>(real.plain_m), static_cast<float>(lining_m), static_cast<float>(proud),
                             static_cast<float>(sigma_m), lining_surface, static_cast<float>(lining_surface ? surface_m : lining_m),
-                            lining_inside});
+                            lining_inside, !lining_known});
   }
   return r;
 }

@@ -79,6 +79,9 @@ struct Candidate {
   // seed: the lining reaching in, plain or not. The clustering links such points only among themselves
   // (pipeline::detect_obstacles), so an object standing on that lining is a cluster of its own.
   bool lining_inside = false;
+  // The lining here is the nominal gap (FilterConfig::nominal_gap_m: too few points near it to model
+  // it, as far ahead where the lining steps into the envelope), not a model of it.
+  bool lining_nominal = false;
 };
 
 struct FilterResult {

@@ -238,6 +238,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   double sum_s = 0, sum_s2 = 0, sum_h = 0, sum_sh = 0;
   int dir_sum = 0;
   size_t lining_absent = 0;  // points beside faces looking away from the lining
+  size_t lining_nominal = 0;  // points whose lining is the nominal gap, not a model
   size_t seeds = 0, noise_seeds = 0;  // its seeds, and those only the lining's noise carried inside the margin
   size_t intrusion_seeds = 0;         // ... and those inside the margin
   size_t lining_seeds = 0;            // ... and those within the lining's noise of its model (lining_noise or surface)
@@ -290,6 +291,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     sum_sh += z.s_m * height_here;
     dir_sum += z.direction;
     lining_absent += cand.lining_absent;
+    lining_nominal += cand.lining_nominal;
     ++per_actuator[static_cast<size_t>(std::clamp<int>(cand.actuator, 0, 3))];
     section.emplace_back(clearance.back(), Eigen::Vector2f(z.y_m, z.z_m));
   }
@@ -384,9 +386,12 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     // down: one stray point sets neither (a return 30 mm out of the lining beside two at its noise
     // became a notice 40 mm from an antenna). Not where that point already lies deeper inside the
     // plain envelope than the margin: alarmed whatever its tip, and there the "thin object" was the
-    // converging wires near an anchor (3 points spread over 24 cm, a tip 20 cm nearer still).
+    // converging wires near an anchor (3 points spread over 24 cm, a tip 20 cm nearer still). Nor
+    // where most of its points stand out of the nominal lining, not of a model of it: far ahead at a
+    // change of cross-section, the lining's own fragments stood 10 cm "proud" of the nominal gap, and
+    // their tips set the change's clearance 1 cm too near in the median cycle (sections_load).
     const size_t k = robust_rank(section.size(), cfg.clearance_quantile, cfg.clearance_rank);
-    if (d.across_m < kBlendWidth && section.size() >= k + 3) {
+    if (d.across_m < kBlendWidth && section.size() >= k + 3 && 2 * lining_nominal < members.size()) {
       std::nth_element(section.begin(), section.begin() + static_cast<std::ptrdiff_t>(k), section.end(),
                        [](const auto& a, const auto& b) { return a.first < b.first; });
       const auto& [kth_m, kth_yz] = section[k];

@@ -576,6 +576,14 @@ TEST(Tip, AThinBoltsTopBeyondItsPointsIsItsClearanceOnceItIsARaisedObject) {
   EXPECT_NEAR(env.working().clearance(bolt.profile_yz_m.front().cast<double>()).plain_m, bolt.clearance_m, 0.003);
   EXPECT_EQ(bolt.profile_yz_m.back(), described[0].profile_yz_m.back());
 
+  // Standing out of the nominal lining (too few points to model it there), not of a model of it: far
+  // ahead at a change of cross-section, such "bolts" were the lining's own fragments. No top.
+  ThinBolt nominal = b;
+  for (auto& c : nominal.candidates) c.lining_nominal = true;
+  const Context nominal_ctx{nominal.map, nominal.zone, nominal.candidates, &env, 100.0, 0.0};
+  const Obstacle unmodelled = describe(nominal.clusters, nominal_ctx, FeatureConfig{}, 1).at(0);
+  EXPECT_FALSE(std::isfinite(unmodelled.tip_clearance_m));
+
   // A fragment of a cable is a thin "raised object" until classify_chains: as a cable it stays as seen.
   std::vector<Obstacle> cable = described;
   cable[0].obstacle_class = kCable;
