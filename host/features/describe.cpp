@@ -389,13 +389,19 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     // converging wires near an anchor (3 points spread over 24 cm, a tip 20 cm nearer still). Nor
     // where most of its points stand out of the nominal lining, not of a model of it: far ahead at a
     // change of cross-section, the lining's own fragments stood 10 cm "proud" of the nominal gap, and
-    // their tips set the change's clearance 1 cm too near in the median cycle (sections_load).
+    // their tips set the change's clearance 1 cm too near in the median cycle (sections_load). Nor
+    // where the lining itself lies inside the margin: there the "thin objects" were the edges and
+    // ramps of a change standing out of the lining's model (sections_load: 449 a run, none an object);
+    // an object standing on such a lining keeps its points' own clearance.
     const size_t k = robust_rank(section.size(), cfg.clearance_quantile, cfg.clearance_rank);
     if (d.across_m < kBlendWidth && section.size() >= k + 3 && 2 * lining_nominal < members.size()) {
       std::nth_element(section.begin(), section.begin() + static_cast<std::ptrdiff_t>(k), section.end(),
                        [](const auto& a, const auto& b) { return a.first < b.first; });
       const auto& [kth_m, kth_yz] = section[k];
-      if (kth_m >= -ctx.envelope->margin_m()) {
+      top.clear();
+      for (uint32_t m : members) top.push_back(ctx.candidates[m].lining_clearance_m);
+      const double lining_m = median(top);
+      if (kth_m >= -ctx.envelope->margin_m() && lining_m >= ctx.envelope->margin_m()) {
         top.assign(proud.begin(), proud.end());
         std::nth_element(top.begin(), top.begin() + static_cast<std::ptrdiff_t>(k), top.end(), std::greater<>());
         const double spread_m = top[k] - *std::min_element(top.begin() + static_cast<std::ptrdiff_t>(k), top.end());

@@ -583,6 +583,11 @@ TEST(Tip, AThinBoltsTopBeyondItsPointsIsItsClearanceOnceItIsARaisedObject) {
   const Context nominal_ctx{nominal.map, nominal.zone, nominal.candidates, &env, 100.0, 0.0};
   const Obstacle unmodelled = describe(nominal.clusters, nominal_ctx, FeatureConfig{}, 1).at(0);
   EXPECT_FALSE(std::isfinite(unmodelled.tip_clearance_m));
+  // Nor out of a lining that itself lies inside the margin (there such "bolts" were a change's edges).
+  ThinBolt inside = b;
+  for (auto& c : inside.candidates) c.lining_clearance_m = 0.5f * static_cast<float>(env.margin_m());
+  const Context inside_ctx{inside.map, inside.zone, inside.candidates, &env, 100.0, 0.0};
+  EXPECT_FALSE(std::isfinite(describe(inside.clusters, inside_ctx, FeatureConfig{}, 1).at(0).tip_clearance_m));
 
   // A fragment of a cable is a thin "raised object" until classify_chains: as a cable it stays as seen.
   std::vector<Obstacle> cable = described;
