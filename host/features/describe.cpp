@@ -695,8 +695,10 @@ void extend_thin_tops(std::vector<Obstacle>& obs) {
     const double deeper_m = o.clearance_m - o.tip_clearance_m;
     o.clearance_m = o.tip_clearance_m;
     o.clearance_now_m -= deeper_m;
-    o.height_m += deeper_m;
-    // Its volume's centre is half its height out of the lining (describe.cpp, compact_shape). The
+    // Its height stays as measured, what the decision's notice compares (notice_min_height_m): moved,
+    // a 4-point patch of the lining between two antennas, 28 cm from both, crossed it by 4 mm and was
+    // a false detection (thin_bolts_study with approach evidence). Its volume's centre is half its
+    // estimated height out of the lining (describe.cpp, compact_shape). The
     // normal is the cross-section's: the path's heading turns it by less than a hundredth of a radian
     // 20 m ahead on a 5000 m curve, a hundredth of a millimetre here.
     const Eigen::Vector2d half_m = 0.5 * deeper_m * o.tip_normal_yz.cast<double>();

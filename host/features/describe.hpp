@@ -117,10 +117,11 @@ void absorb_strays(std::vector<Obstacle>& obstacles, int stray_points, double st
 // than the margin). A raised object whose top so estimated lies nearer than its clearance takes it
 // once its class is final (classify_chains has run: a cable's or a wire's fragments are thin "raised
 // objects" until then, and took 2-3 mm too near): its clearances (at the working position, at the
-// arm's pose) and its height move by the difference, its centre (half its height out of the lining)
-// by half of it, and the top joins its profile (first), so that the decision plans against it. Its
-// volume stays as measured: a thin object's width across, measured 2-5 times its own through the
-// beams' footprint, sets that error. In place, order kept.
+// arm's pose) move by the difference, its centre (half its height out of the lining) by half of it,
+// and the top joins its profile (first), so that the decision plans against it. Its height and volume
+// stay as measured (the height is what the decision's notice compares; a thin object's width across,
+// measured 2-5 times its own through the beams' footprint, sets the volume's error). In place, order
+// kept.
 void extend_thin_tops(std::vector<Obstacle>& obstacles);
 
 // A change of cross-section near the margin is seen as a scatter of patches of the lining, each a

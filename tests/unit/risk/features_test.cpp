@@ -565,7 +565,7 @@ TEST(Tip, AThinBoltsTopBeyondItsPointsIsItsClearanceOnceItIsARaisedObject) {
   EXPECT_NEAR(bolt.clearance_m, b.tip_clearance_m, 0.005) << "the top estimated from the points' spread";
   const double deeper_m = described[0].clearance_m - bolt.clearance_m;
   EXPECT_NEAR(bolt.clearance_now_m, described[0].clearance_now_m - deeper_m, 1e-9);
-  EXPECT_NEAR(bolt.height_m, described[0].height_m + deeper_m, 1e-9);
+  EXPECT_EQ(bolt.height_m, described[0].height_m) << "as measured: what the notice compares";
   // Its centre half its height out of the lining: out along the lining's normal by half the difference.
   const Eigen::Vector2d moved(bolt.lateral_m - described[0].lateral_m, bolt.vertical_m - described[0].vertical_m);
   EXPECT_NEAR(moved.dot(bolt.tip_normal_yz.cast<double>()), 0.5 * deeper_m, 1e-6);
