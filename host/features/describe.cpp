@@ -384,7 +384,9 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     // is final (extend_thin_tops): a fragment of a cable or a wire is a thin "raised object" here. The
     // k-th nearest point (the clearance's own rank) and the spread of the heights from the k-th highest
     // down: one stray point sets neither (a return 30 mm out of the lining beside two at its noise
-    // became a notice 40 mm from an antenna). Not where that point already lies deeper inside the
+    // became a notice 40 mm from an antenna). Of at least k + 3 points: with fewer the spread counts
+    // twice or more, and a 3-point patch of the lining's noise 13 m ahead came inside the margin (a
+    // warning for a lining that does not intrude). Not where that point already lies deeper inside the
     // plain envelope than the margin: alarmed whatever its tip, and there the "thin object" was the
     // converging wires near an anchor (3 points spread over 24 cm, a tip 20 cm nearer still). Nor
     // where most of its points stand out of the nominal lining, not of a model of it: far ahead at a
