@@ -217,12 +217,13 @@ namespace {
 // One worker's buffers, reused from cluster to cluster.
 struct Scratch {
   std::vector<Eigen::Vector3d> xyz;
-  std::vector<double> clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of, top;
+  std::vector<double> clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of;
+  std::vector<double> tip_scratch;  // a thin object's points' lining clearances, then heights (its top)
   std::vector<Eigen::Vector2f> section_yz;
 };
 
 Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, const FeatureConfig& cfg, Scratch& scratch) {
-  auto& [xyz, clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of, top, section_yz] = scratch;
+  auto& [xyz, clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of, tip_scratch, section_yz] = scratch;
   Obstacle o;
   o.points = static_cast<int>(members.size());
   xyz.clear();
@@ -296,6 +297,8 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     section.emplace_back(clearance.back(), Eigen::Vector2f(z.y_m, z.z_m));
   }
   const double n = static_cast<double>(members.size());
+  // Its cross-section, nearest points first: the k-th nearest for a thin object's top, and the profile.
+  std::sort(section.begin(), section.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   o.direction = static_cast<int8_t>(dir_sum >= 0 ? 1 : -1);
   o.actuator = static_cast<int>(std::max_element(per_actuator.begin(), per_actuator.end()) - per_actuator.begin());
   o.min_m = o.max_m = xyz.front();
@@ -397,16 +400,15 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     // an object standing on such a lining keeps its points' own clearance.
     const size_t k = robust_rank(section.size(), cfg.clearance_quantile, cfg.clearance_rank);
     if (d.across_m < kBlendWidth && section.size() >= k + 3 && 2 * lining_nominal < members.size()) {
-      std::nth_element(section.begin(), section.begin() + static_cast<std::ptrdiff_t>(k), section.end(),
-                       [](const auto& a, const auto& b) { return a.first < b.first; });
       const auto& [kth_m, kth_yz] = section[k];
-      top.clear();
-      for (uint32_t m : members) top.push_back(ctx.candidates[m].lining_clearance_m);
-      const double lining_m = median(top);
+      tip_scratch.clear();
+      for (uint32_t m : members) tip_scratch.push_back(ctx.candidates[m].lining_clearance_m);
+      const double lining_m = median(tip_scratch);
       if (kth_m >= -ctx.envelope->margin_m() && lining_m >= ctx.envelope->margin_m()) {
-        top.assign(proud.begin(), proud.end());
-        std::nth_element(top.begin(), top.begin() + static_cast<std::ptrdiff_t>(k), top.end(), std::greater<>());
-        const double spread_m = top[k] - *std::min_element(top.begin() + static_cast<std::ptrdiff_t>(k), top.end());
+        auto& heights = tip_scratch;
+        heights.assign(proud.begin(), proud.end());
+        std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(k), heights.end(), std::greater<>());
+        const double spread_m = heights[k] - *std::min_element(heights.begin() + static_cast<std::ptrdiff_t>(k), heights.end());
         o.tip_clearance_m = sampled_tip(kth_m, spread_m, section.size(), k);
         o.tip_normal_yz = n_yz.cast<float>();
         o.tip_yz_m = kth_yz + static_cast<float>(kth_m - o.tip_clearance_m) * o.tip_normal_yz;
@@ -419,9 +421,8 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     o.lateral_m += d.normal_m * n_yz.x();
     o.vertical_m += d.normal_m * n_yz.y();
   }
-  // The profile: the cross-section covered, nearest points first (they set the retraction), without
-  // those nearer than the robust clearance (noise, as for the clearance itself).
-  std::sort(section.begin(), section.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  // The profile: the cross-section covered, nearest points first (they set the retraction; section is
+  // sorted so), without those nearer than the robust clearance (noise, as for the clearance itself).
   size_t skip = 0;
   while (skip + 1 < section.size() && section[skip].first < o.clearance_m - 1e-6) ++skip;
   section_yz.clear();

@@ -113,10 +113,11 @@ void absorb_strays(std::vector<Obstacle>& obstacles, int stray_points, double st
 // lies short of it, and its clearance (a low quantile of its points') was on the unsafe side by 23-29
 // mm in the median cycle for 5-10 mm bolts. describe() estimates that top from the spread of the
 // points' heights (describe.cpp, sampled_tip; for objects narrower than the beams' footprint, of at
-// least clearance_rank + 2 points, whose robust nearest point is no deeper inside the plain envelope
-// than the margin). A raised object whose top so estimated lies nearer than its clearance takes it
-// once its class is final (classify_chains has run: a cable's or a wire's fragments are thin "raised
-// objects" until then, and took 2-3 mm too near): its clearances (at the working position, at the
+// least clearance_rank + 3 points, whose robust nearest point is no deeper inside the plain envelope
+// than the margin, on a lining modelled there that lies beyond the margin). A raised object whose top
+// so estimated lies nearer than its clearance takes it once its class is final (classify_chains has
+// run: a cable's or a wire's fragments are thin "raised objects" until then, and taken before it they
+// put cables at 1.4 cm instead of 1.1): its clearances (at the working position, at the
 // arm's pose) move by the difference, its centre (half its height out of the lining) by half of it,
 // and the top joins its profile (first), so that the decision plans against it. Its height and volume
 // stay as measured (the height is what the decision's notice compares; a thin object's width across,
