@@ -7,6 +7,11 @@ add_executable(tg-risk-study risk_study.cpp)
 target_compile_definitions(tg-risk-study PRIVATE TG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(tg-risk-study PRIVATE tg_eval_core tg_head_core tg_arm_sim_core tg_host_core
   tg_test_support nlohmann_json::nlohmann_json CLI11::CLI11 tg_build_flags)
+# Two short tunnels from fixed seeds that no scenario file describes (unseen_sweep.sh: the sweep of
+# any number of them): every intrusion warned, every required detection made, no false alarm, the
+# margin kept but at anchor sections.
+add_test(NAME tg_unseen_sweep_smoke COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/unseen_sweep.sh" "${CMAKE_BINARY_DIR}" 2 1 120)
+set_tests_properties(tg_unseen_sweep_smoke PROPERTIES LABELS "bench;smoke" TIMEOUT 300)
 
 find_package(PCL 1.10 QUIET COMPONENTS common search segmentation features)
 if(NOT PCL_FOUND)
