@@ -1,4 +1,4 @@
-# Not in ctest; the case for heads F1 and R1 tilted 17 deg up (tests/scenario/README.md, "no collision").
+# Not in ctest; the case for heads F1 and R1 tilted 17 deg up (tests/scenario/HISTORY.md, "no collision").
 # A straight 320 m with more raised objects and cables than the default generator, at 10 km/h, seen by
 # heads F1, F2 and R1:
 #   build/<preset>/bin/tg-risk-study --scenario tests/scenario/frame_seen_late.yaml --heads F1,F2,R1
