@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <optional>
 #include <unordered_set>
@@ -218,12 +217,12 @@ namespace {
 struct Scratch {
   std::vector<Eigen::Vector3d> xyz;
   std::vector<double> clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of;
-  std::vector<double> tip_scratch;  // a thin object's points' lining clearances, then heights (its top)
+  std::vector<double> lining_of;  // a thin object's points' lining clearances (its top, below)
   std::vector<Eigen::Vector2f> section_yz;
 };
 
 Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, const FeatureConfig& cfg, Scratch& scratch) {
-  auto& [xyz, clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of, tip_scratch, section_yz] = scratch;
+  auto& [xyz, clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of, lining_of, section_yz] = scratch;
   Obstacle o;
   o.points = static_cast<int>(members.size());
   xyz.clear();
@@ -334,7 +333,8 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   // Its top: the most proud of its points (the same robust quantile as the clearance).
   std::vector<double> neg_proud;
   for (double p : proud) neg_proud.push_back(-p);
-  o.height_m = std::max(0.0, -low_quantile(neg_proud, cfg.clearance_quantile, cfg.clearance_rank));
+  const double top_m = -low_quantile(neg_proud, cfg.clearance_quantile, cfg.clearance_rank);  // the k-th highest
+  o.height_m = std::max(0.0, top_m);
   // The lining's normal at the obstacle (vehicle frame: the path's heading turns it on a curve).
   const Eigen::Vector2d n_yz = towards_envelope(*ctx.envelope, {o.lateral_m, o.vertical_m});
   const double heading = ctx.curvature_per_m * (ss / n);
@@ -401,14 +401,12 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     const size_t k = robust_rank(section.size(), cfg.clearance_quantile, cfg.clearance_rank);
     if (d.across_m < kBlendWidth && section.size() >= k + 3 && 2 * lining_nominal < members.size()) {
       const auto& [kth_m, kth_yz] = section[k];
-      tip_scratch.clear();
-      for (uint32_t m : members) tip_scratch.push_back(ctx.candidates[m].lining_clearance_m);
-      const double lining_m = median(tip_scratch);
+      lining_of.clear();
+      for (uint32_t m : members) lining_of.push_back(ctx.candidates[m].lining_clearance_m);
+      const double lining_m = median(lining_of);
       if (kth_m >= -ctx.envelope->margin_m() && lining_m >= ctx.envelope->margin_m()) {
-        auto& heights = tip_scratch;
-        heights.assign(proud.begin(), proud.end());
-        std::nth_element(heights.begin(), heights.begin() + static_cast<std::ptrdiff_t>(k), heights.end(), std::greater<>());
-        const double spread_m = heights[k] - *std::min_element(heights.begin() + static_cast<std::ptrdiff_t>(k), heights.end());
+        // The heights' spread from the k-th highest (the top, same rank as the clearance's) down.
+        const double spread_m = top_m - *std::min_element(proud.begin(), proud.end());
         o.tip_clearance_m = sampled_tip(kth_m, spread_m, section.size(), k);
         o.tip_normal_yz = n_yz.cast<float>();
         o.tip_yz_m = kth_yz + static_cast<float>(kth_m - o.tip_clearance_m) * o.tip_normal_yz;
@@ -701,9 +699,9 @@ void extend_thin_tops(std::vector<Obstacle>& obs) {
     // Its height stays as measured, what the decision's notice compares (notice_min_height_m): moved,
     // a 4-point patch of the lining between two antennas, 28 cm from both, crossed it by 4 mm and was
     // a false detection (thin_bolts_study with approach evidence). Its volume's centre is half its
-    // estimated height out of the lining (describe.cpp, compact_shape). The
-    // normal is the cross-section's: the path's heading turns it by less than a hundredth of a radian
-    // 20 m ahead on a 5000 m curve, a hundredth of a millimetre here.
+    // estimated height out of the lining (describe.cpp, compact_shape). The normal is the
+    // cross-section's: the path's heading turns it by less than a hundredth of a radian 20 m ahead on
+    // a 5000 m curve, a hundredth of a millimetre here.
     const Eigen::Vector2d half_m = 0.5 * deeper_m * o.tip_normal_yz.cast<double>();
     o.centroid_m += Eigen::Vector3d(0, half_m.x(), half_m.y());
     o.lateral_m += half_m.x();
