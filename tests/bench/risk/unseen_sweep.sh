@@ -29,6 +29,11 @@ study="$build/bin/tg-risk-study"
 [[ "$first" =~ ^[0-9]+$ ]] || { echo "unseen_sweep: FIRST_SEED '$first': expected a non-negative integer" >&2; exit 2; }
 [[ "$length" =~ ^[0-9]+$ ]] && { [[ "$length" -eq 0 ]] || [[ "$length" -ge 60 ]]; } ||
   { echo "unseen_sweep: LENGTH_M '$length': expected 0 (drawn) or at least 60 m" >&2; exit 2; }
+host=()
+if [[ -n "${HOST_CONFIG:-}" ]]; then
+  [[ -f "$HOST_CONFIG" ]] || { echo "unseen_sweep: HOST_CONFIG '$HOST_CONFIG': no such file" >&2; exit 2; }
+  host=(--host "$HOST_CONFIG")
+fi
 out="$(mktemp -d /tmp/tg-unseen-sweep.XXXXXX)"
 echo "unseen_sweep: $count worlds from seed $first, files in $out"
 
@@ -63,11 +68,6 @@ PY
 # Two at a time (one per core).
 seeds=()
 for ((s = first; s < first + count; ++s)); do seeds+=("$s"); done
-host=()
-if [[ -n "${HOST_CONFIG:-}" ]]; then
-  [[ -f "$HOST_CONFIG" ]] || { echo "unseen_sweep: HOST_CONFIG '$HOST_CONFIG': no such file" >&2; exit 2; }
-  host=(--host "$HOST_CONFIG")
-fi
 run() {
   "$study" --scenario "$out/w$1.yaml" --heads F1,R1 "${host[@]}" --quiet --json "$out/w$1.json" > "$out/w$1.txt" 2>&1 ||
     echo "unseen_sweep: world $1 failed to run (rc $?): $out/w$1.txt" >&2
