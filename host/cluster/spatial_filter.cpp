@@ -202,14 +202,22 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
 
   // 1. Every zone point near enough the envelope is a sample of whatever surface is there: counting
   // sort of their clearances by cell.
+  // Approach-long evidence (densify::kEvidenceSlot) is no sample of the lining: kept for up to 15 s
+  // and drifting along the track with the odometry's error, it would lend the model points it no
+  // longer stands on; its points are judged against the model of the window's own frames.
   std::vector<int32_t> cell_of(zone.size(), -1);
-  size_t occupied = 0;  // cells with a point
+  size_t occupied = 0;  // cells with a point, the window's or the evidence's (each may ask for its lining)
   std::vector<uint32_t> start(n_cells + 1, 0);
+  std::vector<bool> touched(n_cells, false);
   for (size_t i = 0; i < zone.size(); ++i) {
     if (zone[i].clearance_m > cfg.lining_window_m) continue;
     const long c = cells.index_of(zone[i]);
     cell_of[i] = static_cast<int32_t>(c);
-    occupied += start[static_cast<size_t>(c) + 1]++ == 0;
+    if (!touched[static_cast<size_t>(c)]) {
+      touched[static_cast<size_t>(c)] = true;
+      ++occupied;
+    }
+    if (zone[i].frame_slot != densify::kEvidenceSlot) ++start[static_cast<size_t>(c) + 1];
   }
   for (size_t c = 0; c < n_cells; ++c) start[c + 1] += start[c];
   std::vector<float> values(start[n_cells]);
@@ -218,7 +226,7 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
   {
     std::vector<uint32_t> fill(start.begin(), start.end() - 1);
     for (size_t i = 0; i < zone.size(); ++i) {
-      if (cell_of[i] < 0) continue;
+      if (cell_of[i] < 0 || zone[i].frame_slot == densify::kEvidenceSlot) continue;
       const auto c = static_cast<size_t>(cell_of[i]);
       member[fill[c]] = static_cast<uint32_t>(i);
       values[fill[c]++] = zone[i].clearance_m;
@@ -440,6 +448,14 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     const double proud = lining_m - distance;
     const bool intrusion = !monitor && distance < margin;
     const bool in_band = distance < edge;
+    // Evidence adds to what the window's own points seed, never seeds itself, and only where it stands
+    // out of the lining as a seed would: 15 s of a lining's noise hold far more of its near tail than
+    // 10 frames do. As seeds, the clean 1 km at 12 km/h raised a false alarm (and 5-20 times the false
+    // detections where one seed of the window's had to be among them); as support, linking the
+    // window's seeds, the clean 1 km at 5 km/h raised one and 36 false detections per km (against 14).
+    // A thin object's earlier returns stand well out of it and add to the few it shows now.
+    const bool evidence = z.frame_slot == densify::kEvidenceSlot;
+    if (evidence && proud < seed_proud) continue;
     bool seed = false;
     if (intrusion) {
       ++r.intrusion_points;
@@ -450,7 +466,8 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
       seed = proud >= seed_proud;
       if (seed) ++r.proud_points;
     }
-    if (!seed) {
+    seed = seed && !evidence;
+    if (!seed && !evidence) {
       if (proud < grow_proud) continue;
       ++r.support_points;
     }
@@ -462,7 +479,7 @@ FilterResult spatial_filter(std::span<const envelope::ZonePoint> zone, const env
     r.candidates.push_back({static_cast<uint32_t>(i), seed, intrusion, lining_noise, lining_absent, static_cast<int8_t>(real.actuator),
                             static_cast<float>(real.plain_m), static_cast<float>(lining_m), static_cast<float>(proud),
                             static_cast<float>(sigma_m), lining_surface, static_cast<float>(lining_surface ? surface_m : lining_m),
-                            lining_inside, !lining_known});
+                            lining_inside, !lining_known, evidence});
   }
   return r;
 }

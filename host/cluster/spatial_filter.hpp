@@ -82,6 +82,9 @@ struct Candidate {
   // The lining here is the nominal gap (FilterConfig::nominal_gap_m: too few points near it to model
   // it, as far ahead where the lining steps into the envelope), not a model of it.
   bool lining_nominal = false;
+  // Approach-long evidence (densify::kEvidenceSlot), standing out of the lining as a seed would: never
+  // a seed, and never a link between the window's own candidates (pipeline::detect_obstacles).
+  bool evidence = false;
 };
 
 struct FilterResult {

@@ -217,12 +217,15 @@ namespace {
 struct Scratch {
   std::vector<Eigen::Vector3d> xyz;
   std::vector<double> clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of;
+  std::vector<double> placed_proud;  // proud of the points that place it (aligned with xyz and ahead_of)
+  std::vector<double> placed_clearance, placed_clearance_now;  // ... and their clearances
   std::vector<double> lining_of;  // a thin object's points' lining clearances (its top, below)
   std::vector<Eigen::Vector2f> section_yz;
 };
 
 Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, const FeatureConfig& cfg, Scratch& scratch) {
-  auto& [xyz, clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of, lining_of, section_yz] = scratch;
+  auto& [xyz, clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of, placed_proud, placed_clearance, placed_clearance_now,
+         lining_of, section_yz] = scratch;
   Obstacle o;
   o.points = static_cast<int>(members.size());
   xyz.clear();
@@ -232,6 +235,18 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   sigma.clear();
   seed_proud.clear();
   ahead_of.clear();
+  placed_proud.clear();
+  placed_clearance.clear();
+  placed_clearance_now.clear();
+  // Approach-long evidence (densify::kEvidenceSlot) tells how near the object comes (its clearances,
+  // its height, its profile), not where it is or how big: kept for up to 15 s, it has drifted along
+  // the track with the odometry's scale error (0.5 % of 10 m is 5 cm), and with it the mixed 1 km's
+  // position went 2.1 -> 2.9 cm and volumes grew several times. Those come from the window's own
+  // frames where they hold a few of its points; from all of them where they do not.
+  constexpr size_t kPlacingPoints = 3;
+  size_t window_points = 0;
+  for (uint32_t m : members) window_points += ctx.map[ctx.zone[ctx.candidates[m].zone_index].index].frame_slot != densify::kEvidenceSlot;
+  const bool place_by_window = window_points >= kPlacingPoints;
   double s_lo = INFINITY, s_hi = -INFINITY, ahead = INFINITY;
   double sy = 0, sz = 0, ss = 0;
   // Least-squares slope of the height above the lining along the track (anchor wires rise).
@@ -245,6 +260,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   bool surfaced = false;              // some of its points stand for the lining's model inside the margin (not lining_noise)
   std::array<int, 4> per_actuator{};
   std::vector<std::pair<float, Eigen::Vector2f>> section;  // (clearance, y z)
+  std::vector<std::pair<float, Eigen::Vector2f>> placed_section;  // ... of the points that place it
   for (size_t k = 0; k < members.size(); ++k) {
     // A cluster's points lie scattered over the map's 470,000 (7 MB): fetched a few ahead, the
     // features of a change of cross-section took 9 % less.
@@ -253,8 +269,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     const uint32_t m = members[k];
     const auto& cand = ctx.candidates[m];
     const auto& z = ctx.zone[cand.zone_index];
-    const Eigen::Vector3d p = ctx.map[z.index].xyz_m.cast<double>();
-    xyz.push_back(p);
+    const bool places = !place_by_window || ctx.map[z.index].frame_slot != densify::kEvidenceSlot;
     // A point on the lining, within its noise of the lining's model, stands for the lining there: the
     // clearance of a surface is not that of its noise's near tail. A transition 49 mm from the
     // antennas (beyond the margin: lining_noise) was reported at 25 mm in every cycle; narrowings
@@ -277,6 +292,14 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
       noise_seeds += cand.lining_noise;
       lining_seeds += cand.lining_noise || surface;
     }
+    lining_nominal += cand.lining_nominal;
+    section.emplace_back(clearance.back(), Eigen::Vector2f(z.y_m, z.z_m));
+    if (!places) continue;
+    xyz.push_back(ctx.map[z.index].xyz_m.cast<double>());
+    placed_proud.push_back(cand.proud_m);
+    placed_clearance.push_back(clearance.back());
+    placed_clearance_now.push_back(clearance_now.back());
+    placed_section.push_back(section.back());
     s_lo = std::min(s_lo, static_cast<double>(z.s_m));
     s_hi = std::max(s_hi, static_cast<double>(z.s_m));
     ahead = std::min(ahead, static_cast<double>(z.ahead_m));
@@ -291,13 +314,18 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     sum_sh += z.s_m * height_here;
     dir_sum += z.direction;
     lining_absent += cand.lining_absent;
-    lining_nominal += cand.lining_nominal;
     ++per_actuator[static_cast<size_t>(std::clamp<int>(cand.actuator, 0, 3))];
-    section.emplace_back(clearance.back(), Eigen::Vector2f(z.y_m, z.z_m));
   }
-  const double n = static_cast<double>(members.size());
+  const double n = static_cast<double>(xyz.size());
   // Its cross-section, nearest points first: the k-th nearest for a thin object's top, and the profile.
   std::sort(section.begin(), section.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(placed_section.begin(), placed_section.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Evidence only ever brings an obstacle nearer: a clearance, a top, taken with it and without it,
+  // is the nearer of the two. Its returns are of the obstacle's upper part (they stand out of the lining
+  // as seeds do, cluster::Candidate::evidence), so with them a bolt's points no longer spread evenly
+  // over its height, and the top's extrapolation (sampled_tip) came out short: seed 106's 8 mm bolt,
+  // warned 6.8 m ahead without evidence, went unwarned.
+  const bool with_evidence = placed_section.size() < section.size();
   o.direction = static_cast<int8_t>(dir_sum >= 0 ? 1 : -1);
   o.actuator = static_cast<int>(std::max_element(per_actuator.begin(), per_actuator.end()) - per_actuator.begin());
   o.min_m = o.max_m = xyz.front();
@@ -329,6 +357,10 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   } else {
     o.clearance_m = low_quantile(clearance, cfg.clearance_quantile, cfg.clearance_rank);
     o.clearance_now_m = low_quantile(clearance_now, cfg.clearance_quantile, cfg.clearance_rank);
+    if (with_evidence) {
+      o.clearance_m = std::min(o.clearance_m, low_quantile(placed_clearance, cfg.clearance_quantile, cfg.clearance_rank));
+      o.clearance_now_m = std::min(o.clearance_now_m, low_quantile(placed_clearance_now, cfg.clearance_quantile, cfg.clearance_rank));
+    }
   }
   // Its top: the most proud of its points (the same robust quantile as the clearance).
   std::vector<double> neg_proud;
@@ -346,7 +378,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   // points, through the features' costly fits (cycles up to 1.6 s).
   const bool intruding = static_cast<double>(intrusion_seeds) >= cfg.lining_intrusion_share * static_cast<double>(seeds);
   // Most of it beside faces that look at the lining: its height and shape are measured from a lining.
-  const bool lining_modelled = 2 * lining_absent < members.size();
+  const bool lining_modelled = 2 * lining_absent < xyz.size();
   const bool on_lining = (!intruding || proud_median >= cfg.lining_like_m) && lining_modelled;
   VolumeEstimate shape;
   const bool noise_only = seeds > 0 && noise_seeds == seeds;
@@ -381,7 +413,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     const Eigen::Vector3d across_dir = normal.cross(Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()) * Eigen::Vector3d::UnitX()).normalized();
     across_of.clear();
     for (const auto& p : xyz) across_of.push_back(p.dot(across_dir));
-    const CompactShape d = compact_shape(ahead_of, proud, across_of, noise_m, cfg.front_quantile);
+    const CompactShape d = compact_shape(ahead_of, placed_proud, across_of, noise_m, cfg.front_quantile);
     o.volume_m3 = d.height_m * d.across_m * d.thickness_m * (d.round.value_or(shape.round) ? kPi / 4 : 1.0);
     // A thin object's nearest part is its top, which few beams meet (sampled_tip). Taken once its class
     // is final (extend_thin_tops): a fragment of a cable or a wire is a thin "raised object" here. The
@@ -408,8 +440,22 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
         // The heights' spread from the k-th highest (the top, same rank as the clearance's) down.
         const double spread_m = top_m - *std::min_element(proud.begin(), proud.end());
         o.tip_clearance_m = sampled_tip(kth_m, spread_m, section.size(), k);
+        Eigen::Vector2f tip_from = kth_yz;
+        double tip_from_m = kth_m;
+        const size_t kw = robust_rank(placed_section.size(), cfg.clearance_quantile, cfg.clearance_rank);
+        if (with_evidence && placed_section.size() >= kw + 3) {
+          for (double& h : placed_proud) h = -h;
+          const double top_w = -low_quantile(placed_proud, cfg.clearance_quantile, cfg.clearance_rank);  // reordered, not needed again
+          const double lowest_w = -*std::max_element(placed_proud.begin(), placed_proud.end());
+          const double tip_w = sampled_tip(placed_section[kw].first, top_w - lowest_w, placed_section.size(), kw);
+          if (tip_w < o.tip_clearance_m) {
+            o.tip_clearance_m = tip_w;
+            tip_from = placed_section[kw].second;
+            tip_from_m = placed_section[kw].first;
+          }
+        }
         o.tip_normal_yz = n_yz.cast<float>();
-        o.tip_yz_m = kth_yz + static_cast<float>(kth_m - o.tip_clearance_m) * o.tip_normal_yz;
+        o.tip_yz_m = tip_from + static_cast<float>(tip_from_m - o.tip_clearance_m) * o.tip_normal_yz;
       }
     }
     // Ahead is along the direction of travel; the path's heading turns it on a curve.

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include <tg/obstacle.hpp>
 
 #include "host/pipeline/detect.hpp"
@@ -288,6 +291,65 @@ TEST(SpatialFilter, TheLiningInsideTheMarginStandsForItsModelWhereItIsOnePlainSu
   EXPECT_GE(sparse_plain, 4);
   EXPECT_EQ(sparse_plain_surface, sparse_plain) << "a sparse cell among plain ones stands for their plane";
   EXPECT_EQ(sparse_beside_turn_surface, 0) << "not beside the turn, where the plane is tilted";
+}
+
+// Approach-long evidence (densify::kEvidenceSlot: points kept from frames that left the window) adds
+// to what the window's own frames seed, never seeds an obstacle itself, and does not place it: kept
+// for seconds, it has drifted along the track with the odometry's error.
+TEST(Evidence, ConfirmsWhatTheWindowSeesButNeverMakesAnObstacleAloneNorPlacesIt) {
+  SceneConfig scene;
+  // The bracket of BoltStandingOutOfTheLiningIsFoundWithItsClearance: 30 mm wide, 70 mm out of the
+  // lining above antenna 2, 5 m ahead.
+  const double lining_z = 7.891, x0 = 5.75;
+  scene.boxes.push_back({{x0, -0.015, lining_z - 0.070}, {x0 + 0.03, 0.015, lining_z + 0.02}});
+  const auto env_cfg = risk_test::demo_envelope();
+  envelope::SweptEnvelope env(env_cfg);
+  const auto map = risk_test::make_dense_map(scene);
+  // Its returns: at least 35 mm out of the lining (3.5 of its spreads there), across the bracket.
+  auto on_bracket = [&](const densify::DensePoint& p) {
+    return std::abs(p.xyz_m.y()) < 0.04 && p.xyz_m.z() < lining_z - 0.035 && std::abs(p.xyz_m.x() - x0) < 0.5;
+  };
+  const pipeline::DetectionConfig cfg;
+  pipeline::DetectionWorkspace ws;
+  auto detect = [&](const std::vector<densify::DensePoint>& m) { return pipeline::detect_obstacles(m, env, {1, 0.0}, 100.0, cfg, ws); };
+  const auto seen = detect(map);
+  ASSERT_EQ(seen.obstacles.size(), 1u);
+  // Every return of it kept as evidence only, none in the window: nothing to report.
+  auto only_evidence = map;
+  int bracket_points = 0;
+  for (auto& p : only_evidence) {
+    if (!on_bracket(p)) continue;
+    p.frame_slot = densify::kEvidenceSlot;
+    ++bracket_points;
+  }
+  ASSERT_GE(bracket_points, 10);
+  EXPECT_EQ(detect(only_evidence).obstacles.size(), 0u) << bracket_points << " evidence points made an obstacle";
+  // The older half of its returns kept as evidence that drifted 50 mm along the track (10 m of
+  // odometry at a 0.5 % scale error), and the same returns dropped: one obstacle either way, placed
+  // by the window's returns alone, at least as near as the window's returns alone tell.
+  auto drifted = map, window_only = map;
+  std::erase_if(window_only, [&](const densify::DensePoint& p) { return on_bracket(p) && p.frame_slot >= 5; });
+  for (auto& p : drifted) {
+    if (!on_bracket(p) || p.frame_slot < 5) continue;
+    p.frame_slot = densify::kEvidenceSlot;
+    p.xyz_m.x() += 0.05f;
+  }
+  const auto alone = detect(window_only), with = detect(drifted);
+  ASSERT_EQ(alone.obstacles.size(), 1u);
+  ASSERT_EQ(with.obstacles.size(), 1u);
+  const auto &a = alone.obstacles[0], &w = with.obstacles[0];
+  EXPECT_GT(w.points, a.points);
+  EXPECT_NEAR(w.chainage_m, a.chainage_m, 1e-6);
+  EXPECT_NEAR(w.chainage_near_m, a.chainage_near_m, 1e-6);
+  EXPECT_NEAR(w.chainage_far_m, a.chainage_far_m, 1e-6);
+  // Across the track only as far as a nearer top moves its centre out of the lining (half the
+  // difference, along the lining's normal: nearly vertical here).
+  EXPECT_NEAR(w.lateral_m, a.lateral_m, 0.5 * (a.clearance_m - w.clearance_m) + 1e-6);
+  EXPECT_NEAR(w.distance_ahead_m, a.distance_ahead_m, 1e-6);
+  // How near it comes: evidence never takes an obstacle farther (the nearer of the two, with it and
+  // without it), and here its earlier returns of the bracket's top bring it nearer than the window's
+  // three returns alone tell (how near the truth is the scenarios' concern: tests/scenario).
+  EXPECT_LT(w.clearance_m, a.clearance_m);
 }
 
 }  // namespace
