@@ -45,6 +45,11 @@ safety:
   head_silent_ms: 300
   odometry_stale_ms: 300
   arm_stale_ms: 500
+densify:
+  # Approach-long evidence (host/densify/README.md): what the leaving frames saw near the envelope
+  # ahead stays in the map until the arm reaches it; it confirms what the window's own frames show
+  # (a thin object's earlier returns of its top), never makes or places an obstacle.
+  approach_evidence: true
 modbus:
   host: 127.0.0.1
   port: 1502

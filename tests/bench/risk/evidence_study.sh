@@ -10,14 +10,13 @@ build="${1:?usage: evidence_study.sh BUILD_DIR [SEEDS...]}"
 shift
 if [[ $# -eq 0 ]]; then seeds=(0 1); else seeds=("$@"); fi
 out="$(mktemp -d /tmp/tg-evidence-study.XXXXXX)"
-# The demo's host configuration (the fixed window), and the same with approach-long evidence.
+# The demo's host configuration with the fixed window only, and with approach-long evidence (the
+# demo's own setting: densify.approach_evidence).
 demo="$root/deploy/config/demo/host.yaml"
-if grep -q '^densify:' "$demo"; then
-  echo "evidence_study: $demo has a densify section: set approach_evidence there by hand" >&2
-  exit 2
-fi
-cp "$demo" "$out/window.yaml"
-{ cat "$demo"; printf 'densify:\n  approach_evidence: true\n'; } > "$out/evidence.yaml"
+grep -Eq '^  approach_evidence: (true|false)$' "$demo" ||
+  { echo "evidence_study: $demo: expected a line '  approach_evidence: true|false' in its densify section" >&2; exit 2; }
+sed -E 's/^  approach_evidence: (true|false)$/  approach_evidence: false/' "$demo" > "$out/window.yaml"
+sed -E 's/^  approach_evidence: (true|false)$/  approach_evidence: true/' "$demo" > "$out/evidence.yaml"
 for seed in "${seeds[@]}"; do
   for mode in window evidence; do
     "$build/bin/tg-risk-study" --scenario "$here/thin_bolts_study.yaml" --host "$out/$mode.yaml" --seed "$seed" \
