@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "host/app/host_config.hpp"
@@ -229,9 +230,15 @@ TEST(PipelineDenseMap, AccumulatesNFramesAndPublishesTheEgoMotion) {
     EXPECT_TRUE(out.ego.status == ego::Status::kOk || k == 0) << ego::to_string(out.ego.status);
     EXPECT_EQ(out.map_frames, std::min(k + 1, 10));
   }
-  // Every point of the 10 frames that passed the ROI filter (the car body and arm boxes drop a few).
-  EXPECT_GT(pipe.dense_map().size(), 10u * 20'000u);
-  EXPECT_LE(pipe.dense_map().size(), 10u * 24'000u);
+  // Every point of the 10 frames that passed the ROI filter (the car body and arm boxes drop a few);
+  // besides them, the demo keeps approach-long evidence of the 4 frames that left the window (what
+  // they saw near the envelope ahead: densify.approach_evidence).
+  const auto& map = pipe.dense_map();
+  const auto window_points = static_cast<size_t>(
+      std::count_if(map.begin(), map.end(), [](const densify::DensePoint& p) { return p.frame_slot != densify::kEvidenceSlot; }));
+  EXPECT_GT(window_points, 10u * 20'000u);
+  EXPECT_LE(window_points, 10u * 24'000u);
+  EXPECT_LE(map.size() - window_points, 4u * 24'000u);
   EXPECT_GT(out.ego.inlier_fraction, 0.5);
   EXPECT_LT(out.ego.score_m, 0.05);
   EXPECT_TRUE(out.ego.degenerate_axes & 8u);  // along-track, in this smooth tube
