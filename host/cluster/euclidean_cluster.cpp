@@ -355,4 +355,53 @@ void merge_fragments(Clusters& clusters, std::span<const Eigen::Vector3f> points
   }
 }
 
+void attach_to_clusters(Clusters& clusters, std::span<const Eigen::Vector3f> points, std::span<const float> scales,
+                        std::span<const uint32_t> joining, const ClusterConfig& cfg) {
+  if (joining.empty() || clusters.members.empty()) return;
+  // The metric of euclidean_clusters: along the track scaled to the tolerance across; cells as large
+  // as the longest link (the largest range scale), so a link's ends lie in neighbouring cells.
+  const float sx = static_cast<float>(cfg.tolerance_m / cfg.along_tolerance_m);
+  const float r = static_cast<float>(cfg.tolerance_m);
+  const float inv = 1.0f / (r * static_cast<float>(std::max(1.0, cfg.max_range_scale)));
+  auto scaled = [&](uint32_t i) { return Eigen::Vector3f(points[i].x() * sx, points[i].y(), points[i].z()); };
+  auto cell_of = [&](const Eigen::Vector3f& q) {
+    return std::array<int64_t, 3>{static_cast<int64_t>(std::floor(q.x() * inv)), static_cast<int64_t>(std::floor(q.y() * inv)),
+                                  static_cast<int64_t>(std::floor(q.z() * inv))};
+  };
+  std::vector<std::pair<uint64_t, uint32_t>> keyed;  // (cell, clustered point), sorted by cell
+  for (const auto& members : clusters.members) {
+    for (uint32_t i : members) {
+      const auto c = cell_of(scaled(i));
+      keyed.emplace_back(pack(c[0], c[1], c[2]), i);
+    }
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::vector<std::pair<uint32_t, uint32_t>> joins;  // (cluster, joining point): after the search, which reads the clusters
+  for (uint32_t e : joining) {
+    const Eigen::Vector3f q = scaled(e);
+    const auto c = cell_of(q);
+    float best = INFINITY;
+    int32_t best_cluster = -1;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const uint64_t key = pack(c[0] + dx, c[1] + dy, c[2] + dz);
+          auto it = std::lower_bound(keyed.begin(), keyed.end(), std::make_pair(key, 0u));
+          for (; it != keyed.end() && it->first == key; ++it) {
+            const float reach = r * 0.5f * (scales[it->second] + scales[e]);
+            const float d2 = (scaled(it->second) - q).squaredNorm();
+            if (d2 <= reach * reach && d2 < best) {
+              best = d2;
+              best_cluster = clusters.label[it->second];
+            }
+          }
+        }
+    if (best_cluster >= 0) joins.emplace_back(static_cast<uint32_t>(best_cluster), e);
+  }
+  for (const auto& [k, e] : joins) {
+    clusters.members[k].push_back(e);
+    clusters.label[e] = static_cast<int32_t>(k);
+  }
+}
+
 }  // namespace tg::cluster

@@ -67,4 +67,11 @@ float range_scale(const ClusterConfig& config, double distance_ahead_m);
 // Keeps the largest-first order and the labels.
 void merge_fragments(Clusters& clusters, std::span<const Eigen::Vector3f> points, const ClusterConfig& config);
 
+// Points that join clusters without linking any (approach-long evidence): each point of `joining`
+// joins the cluster of the nearest clustered point within the link (euclidean_clusters' metric and
+// scales; points and scales indexed as clusters.label), so they never join two clusters nor make
+// one. Clusters keep their order; a point beyond every link stays unlabelled.
+void attach_to_clusters(Clusters& clusters, std::span<const Eigen::Vector3f> points, std::span<const float> scales,
+                        std::span<const uint32_t> joining, const ClusterConfig& config);
+
 }  // namespace tg::cluster

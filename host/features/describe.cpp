@@ -26,6 +26,11 @@ double low_quantile(std::vector<double>& v, double quantile, int rank) {
   return kth_smallest(std::span<double>(v), robust_rank(v.size(), quantile, rank));
 }
 
+// The k-th largest value, k = robust_rank (an object's top: one stray return must not set it).
+double high_quantile(std::vector<double> v, double quantile, int rank) {
+  return kth_smallest(std::span<double>(v), v.size() - 1 - robust_rank(v.size(), quantile, rank));
+}
+
 double median(std::vector<double> v) { return kth_smallest(std::span<double>(v), v.size() / 2); }
 
 // Least-squares slope of y along x from the sums of n samples (x, y): 0 when x hardly varies.
@@ -218,14 +223,14 @@ struct Scratch {
   std::vector<Eigen::Vector3d> xyz;
   std::vector<double> clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of;
   std::vector<double> placed_proud;  // proud of the points that place it (aligned with xyz and ahead_of)
-  std::vector<double> placed_clearance, placed_clearance_now;  // ... and their clearances
+  std::vector<double> placed_clearance_now;  // ... and their clearances at the arm's pose
   std::vector<double> lining_of;  // a thin object's points' lining clearances (its top, below)
   std::vector<Eigen::Vector2f> section_yz;
 };
 
 Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, const FeatureConfig& cfg, Scratch& scratch) {
-  auto& [xyz, clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of, placed_proud, placed_clearance, placed_clearance_now,
-         lining_of, section_yz] = scratch;
+  auto& [xyz, clearance, clearance_now, proud, sigma, seed_proud, ahead_of, across_of, placed_proud, placed_clearance_now, lining_of,
+         section_yz] = scratch;
   Obstacle o;
   o.points = static_cast<int>(members.size());
   xyz.clear();
@@ -236,7 +241,6 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   seed_proud.clear();
   ahead_of.clear();
   placed_proud.clear();
-  placed_clearance.clear();
   placed_clearance_now.clear();
   // Approach-long evidence (densify::kEvidenceSlot) tells how near the object comes (its clearances,
   // its height, its profile), not where it is or how big: kept for up to 15 s, it has drifted along
@@ -297,7 +301,6 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     if (!places) continue;
     xyz.push_back(ctx.map[z.index].xyz_m.cast<double>());
     placed_proud.push_back(cand.proud_m);
-    placed_clearance.push_back(clearance.back());
     placed_clearance_now.push_back(clearance_now.back());
     placed_section.push_back(section.back());
     s_lo = std::min(s_lo, static_cast<double>(z.s_m));
@@ -326,6 +329,7 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
   // over its height, and the top's extrapolation (sampled_tip) came out short: seed 106's 8 mm bolt,
   // warned 6.8 m ahead without evidence, went unwarned.
   const bool with_evidence = placed_section.size() < section.size();
+  const size_t placed_k = robust_rank(placed_section.size(), cfg.clearance_quantile, cfg.clearance_rank);
   o.direction = static_cast<int8_t>(dir_sum >= 0 ? 1 : -1);
   o.actuator = static_cast<int>(std::max_element(per_actuator.begin(), per_actuator.end()) - per_actuator.begin());
   o.min_m = o.max_m = xyz.front();
@@ -358,14 +362,12 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
     o.clearance_m = low_quantile(clearance, cfg.clearance_quantile, cfg.clearance_rank);
     o.clearance_now_m = low_quantile(clearance_now, cfg.clearance_quantile, cfg.clearance_rank);
     if (with_evidence) {
-      o.clearance_m = std::min(o.clearance_m, low_quantile(placed_clearance, cfg.clearance_quantile, cfg.clearance_rank));
+      o.clearance_m = std::min(o.clearance_m, static_cast<double>(placed_section[placed_k].first));
       o.clearance_now_m = std::min(o.clearance_now_m, low_quantile(placed_clearance_now, cfg.clearance_quantile, cfg.clearance_rank));
     }
   }
   // Its top: the most proud of its points (the same robust quantile as the clearance).
-  std::vector<double> neg_proud;
-  for (double p : proud) neg_proud.push_back(-p);
-  const double top_m = -low_quantile(neg_proud, cfg.clearance_quantile, cfg.clearance_rank);  // the k-th highest
+  const double top_m = high_quantile(proud, cfg.clearance_quantile, cfg.clearance_rank);
   o.height_m = std::max(0.0, top_m);
   // The lining's normal at the obstacle (vehicle frame: the path's heading turns it on a curve).
   const Eigen::Vector2d n_yz = towards_envelope(*ctx.envelope, {o.lateral_m, o.vertical_m});
@@ -442,16 +444,15 @@ Obstacle describe_one(std::span<const uint32_t> members, const Context& ctx, con
         o.tip_clearance_m = sampled_tip(kth_m, spread_m, section.size(), k);
         Eigen::Vector2f tip_from = kth_yz;
         double tip_from_m = kth_m;
-        const size_t kw = robust_rank(placed_section.size(), cfg.clearance_quantile, cfg.clearance_rank);
-        if (with_evidence && placed_section.size() >= kw + 3) {
-          for (double& h : placed_proud) h = -h;
-          const double top_w = -low_quantile(placed_proud, cfg.clearance_quantile, cfg.clearance_rank);  // reordered, not needed again
-          const double lowest_w = -*std::max_element(placed_proud.begin(), placed_proud.end());
-          const double tip_w = sampled_tip(placed_section[kw].first, top_w - lowest_w, placed_section.size(), kw);
+        if (with_evidence && placed_section.size() >= placed_k + 3) {
+          const double top_w = high_quantile(placed_proud, cfg.clearance_quantile, cfg.clearance_rank);
+          const double lowest_w = *std::min_element(placed_proud.begin(), placed_proud.end());
+          const auto& [kth_w, kth_w_yz] = placed_section[placed_k];
+          const double tip_w = sampled_tip(kth_w, top_w - lowest_w, placed_section.size(), placed_k);
           if (tip_w < o.tip_clearance_m) {
             o.tip_clearance_m = tip_w;
-            tip_from = placed_section[kw].second;
-            tip_from_m = placed_section[kw].first;
+            tip_from = kth_w_yz;
+            tip_from_m = kth_w;
           }
         }
         o.tip_normal_yz = n_yz.cast<float>();

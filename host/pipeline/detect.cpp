@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
 
 namespace tg::pipeline {
 
@@ -14,9 +13,9 @@ double watch_distance_m(const envelope::EnvelopeConfig& envelope, const Detectio
 namespace {
 
 // The clusters of the window's candidates (ws.cluster_points, seeds and scales hold every candidate's;
-// evidence is attach_evidence's): those of a lining inside the margin (Candidate::lining_inside) and
-// the rest each among themselves where apart, all together otherwise; members are candidate indices,
-// largest cluster first, as euclidean_clusters gives them.
+// evidence joins them afterwards: cluster::attach_to_clusters): those of a lining inside the margin
+// (Candidate::lining_inside) and the rest each among themselves where apart, all together otherwise;
+// members are candidate indices, largest cluster first, as euclidean_clusters gives them.
 cluster::Clusters window_clusters(const std::vector<cluster::Candidate>& candidates, bool apart, const DetectionConfig& cfg,
                                   DetectionWorkspace& ws) {
   cluster::Clusters clusters;
@@ -45,51 +44,6 @@ cluster::Clusters window_clusters(const std::vector<cluster::Candidate>& candida
     for (uint32_t m : clusters.members[k]) clusters.label[m] = static_cast<int32_t>(k);
   }
   return clusters;
-}
-
-// Each evidence candidate joins the cluster of the nearest of the window's clustered candidates within
-// the clustering's link (the same metric: along the track scaled to the tolerance across, times the
-// two points' mean range scale); it links nothing itself, so evidence never joins two of the window's
-// clusters, nor makes one of candidates that were too few.
-void attach_evidence(const std::vector<cluster::Candidate>& candidates, const cluster::ClusterConfig& cfg, DetectionWorkspace& ws,
-                     cluster::Clusters& clusters) {
-  if (std::none_of(candidates.begin(), candidates.end(), [](const cluster::Candidate& c) { return c.evidence; })) return;
-  const float sx = static_cast<float>(cfg.tolerance_m / cfg.along_tolerance_m);
-  const float cell = static_cast<float>(cfg.tolerance_m * std::max(1.0, cfg.max_range_scale));
-  auto scaled = [&](uint32_t k) { return Eigen::Vector3f(ws.cluster_points[k].x() * sx, ws.cluster_points[k].y(), ws.cluster_points[k].z()); };
-  auto key = [&](const Eigen::Vector3f& q, int dx, int dy, int dz) {
-    const auto c = [&](float v, int d) { return static_cast<int64_t>(std::floor(v / cell)) + d; };
-    return (c(q.x(), dx) * 73856093) ^ (c(q.y(), dy) * 19349663) ^ (c(q.z(), dz) * 83492791);
-  };
-  std::unordered_multimap<int64_t, uint32_t> grid;
-  for (const auto& members : clusters.members)
-    for (uint32_t m : members) grid.emplace(key(scaled(m), 0, 0, 0), m);
-  std::vector<std::pair<uint32_t, uint32_t>> joins;  // (cluster, evidence candidate)
-  for (uint32_t e = 0; e < candidates.size(); ++e) {
-    if (!candidates[e].evidence) continue;
-    const Eigen::Vector3f q = scaled(e);
-    float best = INFINITY;
-    int32_t best_cluster = -1;
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const auto [lo, hi] = grid.equal_range(key(q, dx, dy, dz));
-          for (auto it = lo; it != hi; ++it) {
-            const uint32_t m = it->second;
-            const float reach = static_cast<float>(cfg.tolerance_m) * 0.5f * (ws.scales[m] + ws.scales[e]);
-            const float d2 = (scaled(m) - q).squaredNorm();
-            if (d2 <= reach * reach && d2 < best) {
-              best = d2;
-              best_cluster = clusters.label[m];
-            }
-          }
-        }
-    if (best_cluster >= 0) joins.emplace_back(static_cast<uint32_t>(best_cluster), e);
-  }
-  for (const auto& [c, e] : joins) {
-    clusters.members[c].push_back(e);
-    clusters.label[e] = static_cast<int32_t>(c);
-  }
 }
 
 }  // namespace
@@ -144,7 +98,13 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
   cluster::Clusters clusters = apart || evidence ? window_clusters(candidates, apart, cfg, ws)
                                                  : cluster::euclidean_clusters(ws.cluster_points, cfg.cluster, ws.seeds, ws.scales, cfg.threads);
   cluster::merge_fragments(clusters, ws.cluster_points, cfg.cluster);
-  attach_evidence(candidates, cfg.cluster, ws, clusters);
+  if (evidence) {
+    // Evidence joins the window's clusters, linking none of them (cluster::Candidate::evidence).
+    ws.group.clear();
+    for (uint32_t k = 0; k < candidates.size(); ++k)
+      if (candidates[k].evidence) ws.group.push_back(k);
+    cluster::attach_to_clusters(clusters, ws.cluster_points, ws.scales, ws.group, cfg.cluster);
+  }
   d.clusters = static_cast<int>(clusters.members.size());
   // 4. Features of each cluster.
   features::Context ctx{map, ws.zone, d.filter.candidates, &env, chainage_m, path.curvature_per_m};

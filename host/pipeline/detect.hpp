@@ -47,7 +47,8 @@ struct DetectionWorkspace {
   std::vector<Eigen::Vector3f> cluster_points;
   std::vector<uint8_t> seeds;
   std::vector<float> scales;
-  // The candidates clustered together (Candidate::lining_inside or not), and their points, seeds, scales.
+  // The candidates clustered together (Candidate::lining_inside or not), and their points, seeds,
+  // scales; then the evidence candidates that join the clusters.
   std::vector<uint32_t> group;
   std::vector<Eigen::Vector3f> group_points;
   std::vector<uint8_t> group_seeds;
