@@ -230,8 +230,16 @@ int run_study(int argc, char** argv) {
                                                 host.pipeline.detection, ws);
       std::vector<int> cand_of(ws.zone.size(), -1);
       for (size_t c = 0; c < d.filter.candidates.size(); ++c) cand_of[d.filter.candidates[c].zone_index] = static_cast<int>(c);
+      for (const auto& o : d.obstacles) {
+        if (std::abs(o.chainage_m - probe_chainage) > 0.5 || std::hypot(o.lateral_m - probe_y, o.vertical_m - probe_z) > 0.3) continue;
+        std::printf("   obstacle: chainage %+.3f y %.3f z %.3f points %d class %d clearance %.3f height %.3f\n", o.chainage_m - probe_chainage,
+                    o.lateral_m, o.vertical_m, o.points, o.obstacle_class, o.clearance_m, o.height_m);
+      }
       int shown = 0;
-      std::printf("probe cycle %ld: %.2f m ahead\n", static_cast<long>(n), probe_chainage - s_now - 0.75);
+      size_t zone_evidence = 0;
+      for (const auto& z : ws.zone) zone_evidence += z.frame_slot == densify::kEvidenceSlot ? 1 : 0;
+      std::printf("probe cycle %ld: %.2f m ahead (%zu zone points, %zu evidence)\n", static_cast<long>(n), probe_chainage - s_now - 0.75,
+                  ws.zone.size(), zone_evidence);
       for (size_t i = 0; i < ws.zone.size(); ++i) {
         const auto& z = ws.zone[i];
         if (std::abs(z.s_m + s_now - probe_chainage) > 0.3 || std::hypot(z.y_m - probe_y, z.z_m - probe_z) > 0.15) continue;
@@ -239,10 +247,11 @@ int run_study(int argc, char** argv) {
         const int c = cand_of[i];
         std::printf("   s %+.3f y %.3f z %.3f slot %d clr %.3f %s", z.s_m + s_now - probe_chainage, z.y_m, z.z_m, z.frame_slot, z.clearance_m,
                     c >= 0 ? "CAND" : "");
-        if (c >= 0) std::printf(" lining %.3f sigma %.4f proud %.3f", d.filter.candidates[c].lining_clearance_m,
-                                d.filter.candidates[c].lining_sigma_m, d.filter.candidates[c].proud_m);
+        if (c >= 0) std::printf(" lining %.3f sigma %.4f proud %.3f%s", d.filter.candidates[c].lining_clearance_m,
+                                d.filter.candidates[c].lining_sigma_m, d.filter.candidates[c].proud_m,
+                                d.filter.candidates[c].seed ? " seed" : "");
         std::printf("\n");
-        if (++shown > 40) break;
+        if (++shown > 400) break;
       }
     }
     const uint16_t reasons = out.problem.empty() ? 0 : modbus_map::kReasonBadInput;
