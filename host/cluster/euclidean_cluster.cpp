@@ -46,6 +46,9 @@ ClusterConfig parse_cluster_config(config::Node& n) {
   c.min_points = static_cast<int>(n.integer("min_points", {1, 100000}, c.min_points));
   c.max_points = static_cast<int>(n.integer("max_points", {1, 100000000}, c.max_points));
   c.min_seeds = static_cast<int>(n.integer("min_seeds", {0, 100000}, c.min_seeds));
+  c.evidence_seeds = static_cast<int>(n.integer("evidence_seeds", {0, 100000}, c.evidence_seeds));
+  c.evidence_proud_sigmas = n.number("evidence_proud_sigmas", {0, 20}, c.evidence_proud_sigmas);
+  c.evidence_within_m = n.number("evidence_within_m", {0, 100, "m"}, c.evidence_within_m);
   c.range_scale_from_m = n.number("range_scale_from_m", {0.1, 100, "m"}, c.range_scale_from_m);
   c.max_range_scale = n.number("max_range_scale", {1, 10}, c.max_range_scale);
   c.fragment_gap_m = n.number("fragment_gap_m", {0, 0.5, "m"}, c.fragment_gap_m);
@@ -355,9 +358,10 @@ void merge_fragments(Clusters& clusters, std::span<const Eigen::Vector3f> points
   }
 }
 
-void attach_to_clusters(Clusters& clusters, std::span<const Eigen::Vector3f> points, std::span<const float> scales,
-                        std::span<const uint32_t> joining, const ClusterConfig& cfg) {
-  if (joining.empty() || clusters.members.empty()) return;
+std::vector<int32_t> nearest_clusters(const Clusters& clusters, std::span<const Eigen::Vector3f> points, std::span<const float> scales,
+                                      std::span<const uint32_t> joining, const ClusterConfig& cfg) {
+  std::vector<int32_t> nearest(joining.size(), -1);
+  if (joining.empty() || clusters.members.empty()) return nearest;
   // The metric of euclidean_clusters: along the track scaled to the tolerance across; cells as large
   // as the longest link (the largest range scale), so a link's ends lie in neighbouring cells.
   const float sx = static_cast<float>(cfg.tolerance_m / cfg.along_tolerance_m);
@@ -376,8 +380,8 @@ void attach_to_clusters(Clusters& clusters, std::span<const Eigen::Vector3f> poi
     }
   }
   std::sort(keyed.begin(), keyed.end());
-  std::vector<std::pair<uint32_t, uint32_t>> joins;  // (cluster, joining point): after the search, which reads the clusters
-  for (uint32_t e : joining) {
+  for (size_t j = 0; j < joining.size(); ++j) {
+    const uint32_t e = joining[j];
     const Eigen::Vector3f q = scaled(e);
     const auto c = cell_of(q);
     float best = INFINITY;
@@ -396,12 +400,33 @@ void attach_to_clusters(Clusters& clusters, std::span<const Eigen::Vector3f> poi
             }
           }
         }
-    if (best_cluster >= 0) joins.emplace_back(static_cast<uint32_t>(best_cluster), e);
+    nearest[j] = best_cluster;
   }
-  for (const auto& [k, e] : joins) {
-    clusters.members[k].push_back(e);
-    clusters.label[e] = static_cast<int32_t>(k);
+  return nearest;
+}
+
+void attach_to_clusters(Clusters& clusters, std::span<const Eigen::Vector3f> points, std::span<const float> scales,
+                        std::span<const uint32_t> joining, const ClusterConfig& cfg) {
+  const std::vector<int32_t> nearest = nearest_clusters(clusters, points, scales, joining, cfg);
+  for (size_t j = 0; j < joining.size(); ++j) {
+    if (nearest[j] < 0) continue;
+    clusters.members[static_cast<size_t>(nearest[j])].push_back(joining[j]);
+    clusters.label[joining[j]] = nearest[j];
   }
+}
+
+void keep_clusters(Clusters& clusters, const std::vector<bool>& keep) {
+  size_t kept = 0;
+  for (size_t k = 0; k < clusters.members.size(); ++k) {
+    if (!keep[k]) {
+      for (uint32_t i : clusters.members[k]) clusters.label[i] = -1;
+      continue;
+    }
+    for (uint32_t i : clusters.members[k]) clusters.label[i] = static_cast<int32_t>(kept);
+    if (kept != k) clusters.members[kept] = std::move(clusters.members[k]);
+    ++kept;
+  }
+  clusters.members.resize(kept);
 }
 
 }  // namespace tg::cluster

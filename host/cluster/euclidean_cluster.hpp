@@ -29,6 +29,11 @@ struct ClusterConfig {
   int min_points = 3;               // smaller clusters are dropped
   int max_points = 1'000'000;       // larger clusters are dropped (PCL's max_cluster_size)
   int min_seeds = 3;                // ... and those with fewer seed points (euclidean_clusters' seeds argument)
+  // With approach-long evidence: a cluster of the window one seed short of min_seeds is kept when at
+  // least this many evidence candidates join it (pipeline::detect_obstacles; 0: never).
+  int evidence_seeds = 1;
+  double evidence_proud_sigmas = 4.0;  // ... where it and its seeds stand this many lining spreads out of the lining
+  double evidence_within_m = 10.0;  // ... and it lies within this distance ahead
   // Far ahead the map's points lie further apart (fixed angular spacing): beyond this distance ahead
   // both tolerances grow with it, up to max_range_scale times, so that a bracket 20 m ahead is one
   // cluster and not a scatter of fragments. Near, where two cables 5 cm apart can be told apart, they
@@ -73,5 +78,10 @@ void merge_fragments(Clusters& clusters, std::span<const Eigen::Vector3f> points
 // one. Clusters keep their order; a point beyond every link stays unlabelled.
 void attach_to_clusters(Clusters& clusters, std::span<const Eigen::Vector3f> points, std::span<const float> scales,
                         std::span<const uint32_t> joining, const ClusterConfig& config);
+// The search alone: for each point of `joining`, the cluster it would join (-1: beyond every link).
+std::vector<int32_t> nearest_clusters(const Clusters& clusters, std::span<const Eigen::Vector3f> points, std::span<const float> scales,
+                                      std::span<const uint32_t> joining, const ClusterConfig& config);
+// Drops the clusters whose keep[k] is false (their points unlabelled); the others keep their order.
+void keep_clusters(Clusters& clusters, const std::vector<bool>& keep);
 
 }  // namespace tg::cluster

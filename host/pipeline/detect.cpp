@@ -16,8 +16,8 @@ namespace {
 // evidence joins them afterwards: cluster::attach_to_clusters): those of a lining inside the margin
 // (Candidate::lining_inside) and the rest each among themselves where apart, all together otherwise;
 // members are candidate indices, largest cluster first, as euclidean_clusters gives them.
-cluster::Clusters window_clusters(const std::vector<cluster::Candidate>& candidates, bool apart, const DetectionConfig& cfg,
-                                  DetectionWorkspace& ws) {
+cluster::Clusters window_clusters(const std::vector<cluster::Candidate>& candidates, bool apart, const cluster::ClusterConfig& cfg,
+                                  int threads, DetectionWorkspace& ws) {
   cluster::Clusters clusters;
   for (const bool inside : {false, true}) {
     if (inside && !apart) break;
@@ -32,7 +32,7 @@ cluster::Clusters window_clusters(const std::vector<cluster::Candidate>& candida
       ws.group_seeds.push_back(ws.seeds[k]);
       ws.group_scales.push_back(ws.scales[k]);
     }
-    cluster::Clusters part = cluster::euclidean_clusters(ws.group_points, cfg.cluster, ws.group_seeds, ws.group_scales, cfg.threads);
+    cluster::Clusters part = cluster::euclidean_clusters(ws.group_points, cfg, ws.group_seeds, ws.group_scales, threads);
     for (auto& members : part.members) {
       for (uint32_t& m : members) m = ws.group[m];
       clusters.members.push_back(std::move(members));
@@ -95,16 +95,51 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
   const auto& candidates = d.filter.candidates;
   const bool apart = std::any_of(candidates.begin(), candidates.end(), [](const cluster::Candidate& c) { return c.lining_inside; });
   const bool evidence = std::any_of(candidates.begin(), candidates.end(), [](const cluster::Candidate& c) { return c.evidence; });
-  cluster::Clusters clusters = apart || evidence ? window_clusters(candidates, apart, cfg, ws)
+  // A thin object a few metres ahead at 8-12 km/h shows the window two seeds, one short of a cluster
+  // (a 7.6 mm bolt 68 mm proud was never reported at 12 km/h: the window held two of its returns and
+  // the evidence two more). Such a cluster stands where evidence of frames that have left the window
+  // confirms it: evidence_seeds of it join it (they never make one alone).
+  const bool corroborate = evidence && cfg.cluster.evidence_seeds > 0 && cfg.cluster.min_seeds > 1;
+  cluster::ClusterConfig window_cfg = cfg.cluster;
+  if (corroborate) {
+    window_cfg.min_seeds = cfg.cluster.min_seeds - 1;
+    window_cfg.min_points = std::min(cfg.cluster.min_points, window_cfg.min_seeds);
+  }
+  cluster::Clusters clusters = apart || evidence ? window_clusters(candidates, apart, window_cfg, cfg.threads, ws)
                                                  : cluster::euclidean_clusters(ws.cluster_points, cfg.cluster, ws.seeds, ws.scales, cfg.threads);
-  cluster::merge_fragments(clusters, ws.cluster_points, cfg.cluster);
   if (evidence) {
-    // Evidence joins the window's clusters, linking none of them (cluster::Candidate::evidence).
     ws.group.clear();
     for (uint32_t k = 0; k < candidates.size(); ++k)
       if (candidates[k].evidence) ws.group.push_back(k);
-    cluster::attach_to_clusters(clusters, ws.cluster_points, ws.scales, ws.group, cfg.cluster);
   }
+  if (corroborate) {
+    // Only what stands out of the lining well beyond its noise corroborates, or is corroborated: the
+    // lining's own noise tail makes two-seed clusters everywhere.
+    auto clear = [&](const cluster::Candidate& c) { return c.proud_m >= cfg.cluster.evidence_proud_sigmas * c.lining_sigma_m; };
+    ws.group_seeds_only.clear();
+    for (uint32_t k : ws.group)
+      if (clear(candidates[k])) ws.group_seeds_only.push_back(k);
+    const std::vector<int32_t> nearest = cluster::nearest_clusters(clusters, ws.cluster_points, ws.scales, ws.group_seeds_only, cfg.cluster);
+    std::vector<int> joined(clusters.members.size(), 0);
+    for (int32_t k : nearest)
+      if (k >= 0) ++joined[static_cast<size_t>(k)];
+    std::vector<bool> keep(clusters.members.size(), true);
+    for (size_t k = 0; k < clusters.members.size(); ++k) {
+      int seeds = 0, clear_seeds = 0;
+      float ahead_m = INFINITY;
+      for (uint32_t m : clusters.members[k]) {
+        seeds += ws.seeds[m];
+        clear_seeds += ws.seeds[m] && clear(candidates[m]) ? 1 : 0;
+        ahead_m = std::min(ahead_m, ws.zone[candidates[m].zone_index].ahead_m);
+      }
+      const bool own = seeds >= cfg.cluster.min_seeds && static_cast<int>(clusters.members[k].size()) >= cfg.cluster.min_points;
+      keep[k] = own || (clear_seeds == seeds && joined[k] >= cfg.cluster.evidence_seeds && ahead_m <= cfg.cluster.evidence_within_m);
+    }
+    cluster::keep_clusters(clusters, keep);
+  }
+  cluster::merge_fragments(clusters, ws.cluster_points, cfg.cluster);
+  // Evidence joins the window's clusters, linking none of them (cluster::Candidate::evidence).
+  if (evidence) cluster::attach_to_clusters(clusters, ws.cluster_points, ws.scales, ws.group, cfg.cluster);
   d.clusters = static_cast<int>(clusters.members.size());
   // 4. Features of each cluster.
   features::Context ctx{map, ws.zone, d.filter.candidates, &env, chainage_m, path.curvature_per_m};

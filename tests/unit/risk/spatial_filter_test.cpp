@@ -352,5 +352,67 @@ TEST(Evidence, ConfirmsWhatTheWindowSeesButNeverMakesAnObstacleAloneNorPlacesIt)
   EXPECT_LT(w.clearance_m, a.clearance_m);
 }
 
+// A thin object a few metres ahead at 8-12 km/h shows the window two seeds, one short of a cluster
+// (a 7.6 mm bolt 68 mm proud was never reported at 12 km/h). Where evidence of it from frames that
+// have left the window joins those two, they stand as an obstacle; the two alone, or the evidence
+// beside one window seed, do not; nor where they stand out of the lining by less than
+// evidence_proud_sigmas of its spread, or lie beyond evidence_within_m.
+TEST(Evidence, CorroboratesAWindowClusterOneSeedShort) {
+  SceneConfig scene;
+  const double lining_z = 7.891, x0 = 5.75;
+  scene.boxes.push_back({{x0, -0.015, lining_z - 0.070}, {x0 + 0.03, 0.015, lining_z + 0.02}});
+  envelope::SweptEnvelope env(risk_test::demo_envelope());
+  const auto map = risk_test::make_dense_map(scene);
+  // Its returns well out of the lining (50 mm: 5 spreads and more).
+  auto on_bracket = [&](const densify::DensePoint& p) {
+    return std::abs(p.xyz_m.y()) < 0.04 && p.xyz_m.z() < lining_z - 0.050 && std::abs(p.xyz_m.x() - x0) < 0.5;
+  };
+  std::vector<size_t> window;
+  for (size_t i = 0; i < map.size(); ++i)
+    if (on_bracket(map[i])) window.push_back(i);
+  ASSERT_GE(window.size(), 3u);
+  // The clustering's metric: along the track at a quarter (20 mm across, 80 mm along).
+  auto apart = [&](size_t a, size_t b) {
+    const Eigen::Vector3f d = map[a].xyz_m - map[b].xyz_m;
+    return std::hypot(0.25f * d.x(), std::hypot(d.y(), d.z()));
+  };
+  // Three of them within one link of each other: two stay in the window, one becomes evidence.
+  size_t a = 0, b = 0, e = 0;
+  float best = INFINITY;
+  for (size_t i : window)
+    for (size_t j : window)
+      for (size_t k : window) {
+        if (i >= j || i == k || j == k) continue;
+        const float worst = std::max({apart(i, j), apart(i, k), apart(j, k)});
+        if (worst < best) best = worst, a = i, b = j, e = k;
+      }
+  ASSERT_LT(best, 0.02f) << "no three returns of the bracket within one link";
+  auto scene_with = [&](bool second, bool evidence) {
+    std::vector<densify::DensePoint> m;
+    for (size_t i = 0; i < map.size(); ++i) {
+      const bool bracket = std::abs(map[i].xyz_m.y()) < 0.04 && map[i].xyz_m.z() < lining_z - 0.02 && std::abs(map[i].xyz_m.x() - x0) < 0.5;
+      if (bracket && i != a && !(second && i == b) && !(evidence && i == e)) continue;
+      m.push_back(map[i]);
+      if (i == e) m.back().frame_slot = densify::kEvidenceSlot;
+    }
+    return m;
+  };
+  pipeline::DetectionWorkspace ws;
+  auto found = [&](const std::vector<densify::DensePoint>& m, const pipeline::DetectionConfig& cfg) {
+    return pipeline::detect_obstacles(m, env, {1, 0.0}, 100.0, cfg, ws).obstacles.size();
+  };
+  const pipeline::DetectionConfig cfg;
+  EXPECT_EQ(found(scene_with(true, true), cfg), 1u) << "two window seeds and their evidence";
+  EXPECT_EQ(found(scene_with(true, false), cfg), 0u) << "two window seeds alone";
+  EXPECT_EQ(found(scene_with(false, true), cfg), 0u) << "one window seed and its evidence";
+  pipeline::DetectionConfig off = cfg, faint = cfg, near = cfg;
+  off.cluster.evidence_seeds = 0;
+  faint.cluster.evidence_proud_sigmas = 20;
+  near.cluster.evidence_within_m = 4.0;  // the bracket is 5 m ahead
+  EXPECT_EQ(found(scene_with(true, true), off), 0u) << "corroboration off";
+  EXPECT_EQ(found(scene_with(true, true), faint), 0u) << "standing out of the lining by less than 20 of its spreads";
+  EXPECT_EQ(found(scene_with(true, true), near), 0u) << "beyond evidence_within_m";
+}
+
 }  // namespace
 }  // namespace tg::cluster
