@@ -34,6 +34,8 @@ double least_clearance(const std::vector<Eigen::Vector2f>& profile, const envelo
 
 // A span a plan is checked over reaches this far beyond the obstacles and the arm's faces.
 constexpr double kSpanPad_m = 0.5;
+// The first metres of the zone, where the heads see a tall object only in part (remember()).
+constexpr double kPartialView_m = 3.0;
 
 }  // namespace
 
@@ -301,10 +303,14 @@ void Decision::remember(const std::vector<features::Obstacle>& obstacles, const 
                         const Motion& motion) {
   if (!motion.valid) return;
   // What the heads see this cycle replaces what was remembered there; what the arm has passed (in
-  // either direction of travel: both ends' faces) is forgotten.
+  // either direction of travel: both ends' faces) is forgotten. But the first metres of the zone are
+  // seen only in part: there a catenary frame's lower tubes have left the heads' view (drawn world
+  // 308: its last view, 3 m ahead, replaced the whole frame by its upper part, and a joint plan for an
+  // anchor's wires beyond lowered the arm into the frame, -78 mm). What lies there is added to, not
+  // replaced.
   const double front = motion.chainage_m + envelope_.arm_front_x_m, rear = motion.chainage_m + envelope_.arm_rear_x_m;
-  const double seen_lo_fwd = front + envelope_.zone_near_m, seen_hi_fwd = front + envelope_.zone_far_m;
-  const double seen_hi_rev = rear - envelope_.zone_near_m, seen_lo_rev = rear - envelope_.zone_far_m;
+  const double seen_lo_fwd = front + envelope_.zone_near_m + kPartialView_m, seen_hi_fwd = front + envelope_.zone_far_m;
+  const double seen_hi_rev = rear - envelope_.zone_near_m - kPartialView_m, seen_lo_rev = rear - envelope_.zone_far_m;
   const bool fwd = motion.direction >= 0, rev = motion.direction <= 0;
   std::erase_if(memory_, [&](const Remembered& m) {
     const bool seen = (fwd && m.lo_m >= seen_lo_fwd && m.hi_m <= seen_hi_fwd) || (rev && m.lo_m >= seen_lo_rev && m.hi_m <= seen_hi_rev);

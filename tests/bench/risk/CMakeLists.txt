@@ -12,6 +12,11 @@ target_link_libraries(tg-risk-study PRIVATE tg_eval_core tg_head_core tg_arm_sim
 # margin kept but at anchor sections.
 add_test(NAME tg_unseen_sweep_smoke COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/unseen_sweep.sh" "${CMAKE_BINARY_DIR}" 2 1 120)
 set_tests_properties(tg_unseen_sweep_smoke PROPERTIES LABELS "bench;smoke" TIMEOUT 300)
+# Drawn world 308 (197 m at 5 km/h, a catenary frame every 40 m, anchor sections): a frame 11 mm into
+# the plain contour was hit (-78 mm) when the decision's memory took the frame's last, partial view
+# 3 m ahead for all of it (host/decision/decision.cpp, remember()).
+add_test(NAME tg_unseen_world_308 COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/unseen_sweep.sh" "${CMAKE_BINARY_DIR}" 1 308)
+set_tests_properties(tg_unseen_world_308 PROPERTIES LABELS "bench;smoke" TIMEOUT 600)
 
 find_package(PCL 1.10 QUIET COMPONENTS common search segmentation features)
 if(NOT PCL_FOUND)
