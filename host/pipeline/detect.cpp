@@ -98,7 +98,10 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
   // A thin object a few metres ahead at 8-12 km/h shows the window two seeds, one short of a cluster
   // (a 7.6 mm bolt 68 mm proud was never reported at 12 km/h: the window held two of its returns and
   // the evidence two more). Such a cluster stands where evidence of frames that have left the window
-  // confirms it: evidence_seeds of it join it (they never make one alone).
+  // confirms it: evidence_seeds of it join it (they never make one alone), it and they all stand well
+  // out of the lining's noise, and it lies within evidence_within_m ahead (beyond, where that noise is
+  // widest, such clusters doubled the false detections on a clean 1 km). The others are dropped
+  // before merge_fragments: without a confirmed one, the clusters are exactly those of min_seeds.
   const bool corroborate = evidence && cfg.cluster.evidence_seeds > 0 && cfg.cluster.min_seeds > 1;
   cluster::ClusterConfig window_cfg = cfg.cluster;
   if (corroborate) {
@@ -116,10 +119,10 @@ Detection detect_obstacles(std::span<const densify::DensePoint> map, const envel
     // Only what stands out of the lining well beyond its noise corroborates, or is corroborated: the
     // lining's own noise tail makes two-seed clusters everywhere.
     auto clear = [&](const cluster::Candidate& c) { return c.proud_m >= cfg.cluster.evidence_proud_sigmas * c.lining_sigma_m; };
-    ws.group_seeds_only.clear();
+    ws.clear_evidence.clear();
     for (uint32_t k : ws.group)
-      if (clear(candidates[k])) ws.group_seeds_only.push_back(k);
-    const std::vector<int32_t> nearest = cluster::nearest_clusters(clusters, ws.cluster_points, ws.scales, ws.group_seeds_only, cfg.cluster);
+      if (clear(candidates[k])) ws.clear_evidence.push_back(k);
+    const std::vector<int32_t> nearest = cluster::nearest_clusters(clusters, ws.cluster_points, ws.scales, ws.clear_evidence, cfg.cluster);
     std::vector<int> joined(clusters.members.size(), 0);
     for (int32_t k : nearest)
       if (k >= 0) ++joined[static_cast<size_t>(k)];

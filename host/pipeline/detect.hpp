@@ -52,7 +52,7 @@ struct DetectionWorkspace {
   std::vector<uint32_t> group;
   std::vector<Eigen::Vector3f> group_points;
   std::vector<uint8_t> group_seeds;
-  std::vector<uint32_t> group_seeds_only;
+  std::vector<uint32_t> clear_evidence;
   std::vector<float> group_scales;
   std::vector<Eigen::Vector2f> section;
 };
