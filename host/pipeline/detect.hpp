@@ -52,8 +52,9 @@ struct DetectionWorkspace {
   std::vector<uint32_t> group;
   std::vector<Eigen::Vector3f> group_points;
   std::vector<uint8_t> group_seeds;
-  std::vector<uint32_t> clear_evidence;
   std::vector<float> group_scales;
+  // The evidence candidates that may confirm a window cluster one seed short (well out of the lining).
+  std::vector<uint32_t> clear_evidence;
   std::vector<Eigen::Vector2f> section;
 };
 

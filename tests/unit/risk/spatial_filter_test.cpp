@@ -363,18 +363,21 @@ TEST(Evidence, CorroboratesAWindowClusterOneSeedShort) {
   scene.boxes.push_back({{x0, -0.015, lining_z - 0.070}, {x0 + 0.03, 0.015, lining_z + 0.02}});
   envelope::SweptEnvelope env(risk_test::demo_envelope());
   const auto map = risk_test::make_dense_map(scene);
-  // Its returns well out of the lining (50 mm: 5 spreads and more).
-  auto on_bracket = [&](const densify::DensePoint& p) {
-    return std::abs(p.xyz_m.y()) < 0.04 && p.xyz_m.z() < lining_z - 0.050 && std::abs(p.xyz_m.x() - x0) < 0.5;
+  // Its returns at least proud_m out of the lining.
+  auto on_bracket = [&](const densify::DensePoint& p, double proud_m) {
+    return std::abs(p.xyz_m.y()) < 0.04 && p.xyz_m.z() < lining_z - proud_m && std::abs(p.xyz_m.x() - x0) < 0.5;
   };
+  // Those well out of the lining (50 mm: 5 spreads and more).
   std::vector<size_t> window;
   for (size_t i = 0; i < map.size(); ++i)
-    if (on_bracket(map[i])) window.push_back(i);
+    if (on_bracket(map[i], 0.050)) window.push_back(i);
   ASSERT_GE(window.size(), 3u);
-  // The clustering's metric: along the track at a quarter (20 mm across, 80 mm along).
+  const pipeline::DetectionConfig cfg;
+  // The clustering's metric: along the track scaled to the link across (20 mm across, 80 mm along).
+  const auto along_scale = static_cast<float>(cfg.cluster.tolerance_m / cfg.cluster.along_tolerance_m);
   auto apart = [&](size_t a, size_t b) {
     const Eigen::Vector3f d = map[a].xyz_m - map[b].xyz_m;
-    return std::hypot(0.25f * d.x(), std::hypot(d.y(), d.z()));
+    return std::hypot(along_scale * d.x(), std::hypot(d.y(), d.z()));
   };
   // Three of them within one link of each other: two stay in the window, one becomes evidence.
   size_t a = 0, b = 0, e = 0;
@@ -386,22 +389,21 @@ TEST(Evidence, CorroboratesAWindowClusterOneSeedShort) {
         const float worst = std::max({apart(i, j), apart(i, k), apart(j, k)});
         if (worst < best) best = worst, a = i, b = j, e = k;
       }
-  ASSERT_LT(best, 0.02f) << "no three returns of the bracket within one link";
+  ASSERT_LT(best, static_cast<float>(cfg.cluster.tolerance_m)) << "no three returns of the bracket within one link";
+  // Every return of the bracket 20 mm and more out of the lining (a seed's least) dropped but those kept.
   auto scene_with = [&](bool second, bool evidence) {
     std::vector<densify::DensePoint> m;
     for (size_t i = 0; i < map.size(); ++i) {
-      const bool bracket = std::abs(map[i].xyz_m.y()) < 0.04 && map[i].xyz_m.z() < lining_z - 0.02 && std::abs(map[i].xyz_m.x() - x0) < 0.5;
-      if (bracket && i != a && !(second && i == b) && !(evidence && i == e)) continue;
+      if (on_bracket(map[i], 0.02) && i != a && !(second && i == b) && !(evidence && i == e)) continue;
       m.push_back(map[i]);
       if (i == e) m.back().frame_slot = densify::kEvidenceSlot;
     }
     return m;
   };
   pipeline::DetectionWorkspace ws;
-  auto found = [&](const std::vector<densify::DensePoint>& m, const pipeline::DetectionConfig& cfg) {
-    return pipeline::detect_obstacles(m, env, {1, 0.0}, 100.0, cfg, ws).obstacles.size();
+  auto found = [&](const std::vector<densify::DensePoint>& m, const pipeline::DetectionConfig& c) {
+    return pipeline::detect_obstacles(m, env, {1, 0.0}, 100.0, c, ws).obstacles.size();
   };
-  const pipeline::DetectionConfig cfg;
   EXPECT_EQ(found(scene_with(true, true), cfg), 1u) << "two window seeds and their evidence";
   EXPECT_EQ(found(scene_with(true, false), cfg), 0u) << "two window seeds alone";
   EXPECT_EQ(found(scene_with(false, true), cfg), 0u) << "one window seed and its evidence";
